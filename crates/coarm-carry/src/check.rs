@@ -2,6 +2,7 @@
 //! IK failures, nearness to singularity, along the whole trajectory.
 
 use crate::collide::{Collisions, Contact};
+use crate::held::{HeldJoint, HeldLoads};
 pub use crate::run::IkIssue;
 use crate::xi::ArmEvidence;
 use crate::{ArmSample, CarryError, Rig, Run};
@@ -238,6 +239,11 @@ pub struct Report {
     /// Collision geometry that is not checked (missing or unreadable meshes), as
     /// `arm link: file (why)`.
     pub unchecked_geometry: Vec<String>,
+    /// Locked joints that carry an arm (not checked against their limits: the verdict is
+    /// the arms' own joints), with the torque they hold.
+    pub held: Vec<HeldJoint>,
+    /// Why some robot's held torques are not computed.
+    pub held_notes: Vec<String>,
 }
 
 impl Report {
@@ -326,6 +332,7 @@ pub fn check(
         .collect();
     let mut evidence: Vec<ArmEvidence> = rigs.iter().map(ArmEvidence::new).collect();
     let mut collisions = Collisions::new(scene, rigs, packages)?;
+    let mut held = HeldLoads::new(scene, rigs)?;
     let mut run = Run::new(scene, rigs, xi, dt)?.track_singularity(true);
     let mut samples = 0;
     while let Some(sample) = run.next_sample()? {
@@ -340,6 +347,7 @@ pub fn check(
             report.add(arm, t);
         }
         collisions.add(rigs, sample)?;
+        held.add(rigs, sample, &scene.gravity)?;
         samples += 1;
         progress(samples, total);
     }
@@ -351,5 +359,7 @@ pub fn check(
         evidence,
         collisions: collisions.contacts(),
         unchecked_geometry: collisions.unchecked,
+        held: held.joints,
+        held_notes: held.notes,
     })
 }

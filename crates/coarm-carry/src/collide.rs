@@ -2,6 +2,11 @@
 //! links and the object (the links that move with the tool, which hold the object,
 //! excepted). Shapes are the URDFs' collision primitives, their collision meshes' convex
 //! hulls and the object's box.
+//!
+//! Two arms that are chains of one robot (the same URDF, base and root, as Baxter's two
+//! arms) share its fixed parts, and each arm's model holds the other arm as a rigid copy
+//! at its locked values, not where it is: for such a pair only the links that move in
+//! each are tested against each other.
 
 use crate::{ArmRef, CarryError, Rig, Sample};
 use coarm_robot::parry3d_f64::shape::SharedShape;
@@ -26,6 +31,10 @@ struct ArmShapes {
     collider: Collider,
     /// Per shape: moves with the tool (may touch the object).
     holds: Vec<bool>,
+    /// Per shape: carried by a joint of the arm (not fixed to its base).
+    moves: Vec<bool>,
+    /// The robot this arm is a chain of: URDF, base pose, root link.
+    robot: (std::path::PathBuf, Isometry3<f64>, Option<String>),
     data: Data,
     poses: Vec<Isometry3<f64>>,
 }
@@ -62,6 +71,16 @@ impl Collisions {
                 .iter()
                 .map(|s| holding.contains(&s.link))
                 .collect();
+            let moves = collider
+                .shapes
+                .iter()
+                .map(|s| {
+                    let frame = rig.model.frame(&s.link);
+                    frame.is_some_and(|f| rig.model.frame_joint(f).is_some())
+                })
+                .collect();
+            let robot = arm.robot.as_ref().expect("a rig has a robot");
+            let robot = (robot.urdf.clone(), robot.base, robot.root.clone());
             unchecked.extend(
                 collider
                     .unchecked
@@ -71,6 +90,8 @@ impl Collisions {
             arms.push(ArmShapes {
                 collider,
                 holds,
+                moves,
+                robot,
                 data: rig.model.new_data(),
                 poses: Vec::new(),
             });
@@ -107,7 +128,14 @@ impl Collisions {
             let ai = &self.arms[i];
             for (si, shape) in ai.collider.shapes.iter().enumerate() {
                 for (j, aj) in self.arms.iter().enumerate().skip(i + 1) {
+                    let one_robot = ai.robot == aj.robot;
+                    if one_robot && !ai.moves[si] {
+                        continue;
+                    }
                     for (sj, other) in aj.collider.shapes.iter().enumerate() {
+                        if one_robot && !aj.moves[sj] {
+                            continue;
+                        }
                         if shapes_overlap(&shape.shape, &ai.poses[si], &other.shape, &aj.poses[sj])
                         {
                             hits.push((i, si, j, sj));

@@ -47,6 +47,15 @@ pub enum CarryError {
         #[source]
         error: Box<RobotError>,
     },
+    /// A `drives` entry names a joint the arm does not move.
+    #[error("{arm}: drives: {error}")]
+    Drives {
+        /// The arm.
+        arm: Box<ArmRef>,
+        /// What the robot said.
+        #[source]
+        error: Box<RobotError>,
+    },
     /// The tool link is not a link of the URDF.
     #[error("{arm}: tool.link: expected a link of {urdf} ({links}), found \"{link}\"")]
     ToolLink {

@@ -8,6 +8,7 @@ pub mod check;
 pub mod collide;
 pub mod compare;
 mod error;
+pub mod held;
 pub mod limits;
 pub mod optimal;
 mod rig;

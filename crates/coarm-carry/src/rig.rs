@@ -1,8 +1,8 @@
 //! An arm of the scene with its robot model loaded and its grasp frame located.
 
 use crate::{ArmRef, CarryError};
-use coarm_robot::{ChainSpec, Data, FrameId, IkOptions, IkSolution, Model, RobotError};
-use coarm_scene::{Arm, Location};
+use coarm_robot::{ChainSpec, Data, Drive, FrameId, IkOptions, IkSolution, Model, RobotError};
+use coarm_scene::{Arm, ArmRobot, Location};
 use nalgebra::{DVector, Isometry3};
 
 /// Largest orientation error (rad) of a tool that is said to hold its grasp.
@@ -63,6 +63,10 @@ impl Rig {
             }
             Err(e) => return Err(robot_error(e)),
         };
+        let model = with_scene_drives(model, robot).map_err(|error| CarryError::Drives {
+            arm: ArmRef::new(&arm.name, &arm.location),
+            error: Box::new(error),
+        })?;
         let tool = model
             .frame(&robot.tool_link)
             .expect("the chain ends at its tool link");
@@ -147,6 +151,23 @@ impl Rig {
     pub fn dof(&self) -> usize {
         self.model.dof()
     }
+}
+
+/// The model with the scene's `drives` values in place of the URDF's (field by field).
+fn with_scene_drives(mut model: Model, robot: &ArmRobot) -> Result<Model, RobotError> {
+    for (joint, o) in &robot.drives {
+        let urdf = model
+            .joint_index(joint)
+            .map(|j| model.drives()[j])
+            .unwrap_or_default();
+        let drive = Drive {
+            armature: o.armature.unwrap_or(urdf.armature),
+            damping: o.damping.unwrap_or(urdf.damping),
+            friction: o.friction.unwrap_or(urdf.friction),
+        };
+        model = model.with_drive(joint, drive)?;
+    }
+    Ok(model)
 }
 
 /// Whether a chain failed because its tool link is not in the URDF.

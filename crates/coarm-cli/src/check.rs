@@ -90,6 +90,34 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     })
 }
 
+/// The locked joints that carry arms: their load is not part of the verdict.
+fn held_table(r: &Report) -> String {
+    let mut out = String::new();
+    if !r.held.is_empty() {
+        out += "\nlocked joints that carry arms (their load is not checked; the verdict is the arms' joints):\n";
+        for h in &r.held {
+            let torque = match h.torque.finite() {
+                Some(v) => format!("holds up to {v:.3} at t = {} s", h.torque.t),
+                None => "no sample".into(),
+            };
+            let limit = match (h.effort_limit, h.utilisation()) {
+                (Some(l), Some(u)) => format!("; effort limit {l} ({:.1} %)", 100.0 * u),
+                _ => "; no effort limit".into(),
+            };
+            out += &format!(
+                "  {} (held at {}; carries {}): {torque}{limit}\n",
+                h.name,
+                h.value,
+                h.arms.join(", ")
+            );
+        }
+    }
+    for note in &r.held_notes {
+        out += &format!("\nnote: {note}\n");
+    }
+    out
+}
+
 fn finite(x: f64) -> Value {
     if x.is_finite() { json!(x) } else { Value::Null }
 }
@@ -103,6 +131,12 @@ fn to_json(r: &Report, violations: &[String]) -> Value {
         "violations": violations,
         "unchecked": r.unchecked(),
         "unchecked_geometry": r.unchecked_geometry,
+        "held_joints": r.held.iter().map(|h| json!({
+            "name": h.name, "urdf": h.urdf.display().to_string(), "arms": h.arms,
+            "value": h.value, "peak_torque": finite(h.torque.value), "t": h.torque.t,
+            "effort_limit": h.effort_limit, "utilisation": h.utilisation(),
+        })).collect::<Vec<_>>(),
+        "held_notes": r.held_notes,
         "collisions": r.collisions.iter().map(|c| json!({
             "a": c.a, "b": c.b, "first": c.first, "samples": c.samples,
         })).collect::<Vec<_>>(),
@@ -219,6 +253,7 @@ fn table(r: &Report, violations: &[String]) -> String {
     if !unchecked.is_empty() {
         out += &format!("\nno effort limit, not checked: {}\n", unchecked.join(", "));
     }
+    out += &held_table(r);
     if violations.is_empty() {
         out += &format!(
             "\n{}\n",

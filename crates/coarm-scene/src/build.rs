@@ -6,8 +6,8 @@ use crate::raw::{
 };
 use crate::trajectory::{Segment, Timing, Trajectory, TrajectoryError, Waypoint};
 use crate::{
-    Arm, ArmRobot, DEFAULT_DT, DEFAULT_GRAVITY, DEFAULT_RAMP, GraspContact, Scene, XiPolicy,
-    grasp_rpy_to_r_ic,
+    Arm, ArmRobot, DEFAULT_DT, DEFAULT_GRAVITY, DEFAULT_RAMP, DriveOverride, GraspContact, Scene,
+    XiPolicy, grasp_rpy_to_r_ic,
 };
 use coarm_stick::{Grasp, RigidObject, StickError};
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
@@ -152,6 +152,7 @@ fn robot(
             (a.root.is_some(), "root"),
             (a.locked.is_some(), "locked"),
             (a.lock.is_some(), "lock"),
+            (a.drives.is_some(), "drives"),
         ] {
             if present {
                 r.report(
@@ -191,7 +192,9 @@ fn robot(
         None => Some(None),
     };
     let locked = locked(r, a, key);
+    let drives = drives(r, a, key);
     let (base, (tool_link, tool_offset), q0, ft, locked) = (base?, tool?, q0?, ft?, locked?);
+    let drives = drives?;
     ok.then_some(Some(ArmRobot {
         urdf: path,
         base,
@@ -205,7 +208,48 @@ fn robot(
             .lock
             .as_ref()
             .map_or_else(Vec::new, |l| l.get_ref().clone()),
+        drives,
     }))
+}
+
+/// The drive overrides, each value finite and ≥ 0.
+fn drives(
+    r: &mut Reporter,
+    a: &RawArm,
+    key: &str,
+) -> Option<std::collections::BTreeMap<String, DriveOverride>> {
+    let Some(drives) = &a.drives else {
+        return Some(Default::default());
+    };
+    let mut ok = true;
+    let mut out = std::collections::BTreeMap::new();
+    for (joint, d) in drives.get_ref() {
+        for (field, value) in [
+            ("armature", d.armature),
+            ("damping", d.damping),
+            ("friction", d.friction),
+        ] {
+            if let Some(v) = value.filter(|v| !(v.is_finite() && *v >= 0.0)) {
+                r.report(
+                    drives.span(),
+                    format!("{key}drives.{joint}.{field}"),
+                    "a finite value ≥ 0",
+                    v.to_string(),
+                );
+                ok = false;
+            }
+        }
+        let (armature, damping, friction) = (d.armature, d.damping, d.friction);
+        out.insert(
+            joint.clone(),
+            DriveOverride {
+                armature,
+                damping,
+                friction,
+            },
+        );
+    }
+    ok.then_some(out)
 }
 
 /// The tool link and its offset; the key is required with a `urdf`.

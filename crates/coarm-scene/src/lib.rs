@@ -126,8 +126,22 @@ pub struct ArmRobot {
     pub locked: std::collections::BTreeMap<String, f64>,
     /// Joints on the path root → tool that are locked too.
     pub lock: Vec<String>,
+    /// Drive data overriding the URDF's, by joint name (`[[arm]].drives`).
+    pub drives: std::collections::BTreeMap<String, DriveOverride>,
     /// The wrist force/torque sensor of a recorded carry (`[[arm]].ft`), when given.
     pub ft: Option<ForceTorqueSensor>,
+}
+
+/// A joint's drive values given in the scene (`[[arm]].drives.<joint>`); `None` keeps the
+/// URDF's value. Each given value is finite and ≥ 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriveOverride {
+    /// Reflected rotor inertia I_m·G² (kg·m² or kg).
+    pub armature: Option<f64>,
+    /// Viscous friction coefficient (N·m·s/rad or N·s/m).
+    pub damping: Option<f64>,
+    /// Coulomb friction level (N·m or N).
+    pub friction: Option<f64>,
 }
 
 /// A wrist force/torque sensor (`[[arm]].ft`): where it sits on the tool link, what

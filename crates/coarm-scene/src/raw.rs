@@ -134,6 +134,23 @@ pub(crate) struct RawArm {
     /// The wrist force/torque sensor of a recorded carry (needs `urdf` and `tool`).
     #[schemars(with = "Option<RawFt>")]
     pub ft: Option<Spanned<RawFt>>,
+    /// Drive data per joint name, overriding the URDF's (each field given replaces the
+    /// URDF's value; the others stay).
+    #[schemars(with = "Option<std::collections::BTreeMap<String, RawDrive>>")]
+    pub drives: Option<Spanned<std::collections::BTreeMap<String, RawDrive>>>,
+}
+
+/// One joint's drive, joint side, SI units (rotational: kg·m², N·m·s/rad, N·m; prismatic:
+/// kg, N·s/m, N), in the names MuJoCo and Pinocchio use.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDrive {
+    /// Reflected rotor inertia I_m·G².
+    pub armature: Option<f64>,
+    /// Viscous friction coefficient (torque damping·q̇).
+    pub damping: Option<f64>,
+    /// Coulomb friction level (torque opposing the sliding).
+    pub friction: Option<f64>,
 }
 
 /// A wrist force/torque sensor: its topic, where it sits on the tool link, what hangs
