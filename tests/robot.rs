@@ -327,3 +327,63 @@ fn info_and_torque_of_a_chain() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("'neck'"));
 }
+
+#[test]
+fn torque_adds_the_drives_as_info_lists_them() {
+    // The PUMA 560's armature is I_m·G², from Armstrong, Khatib & Burdick (1986): motor
+    // inertias 291e-6 and 409e-6 kg·m², gear ratios 62.61 and 107.82 (joints 1, 2).
+    let urdf = format!("{ROBOTS}/puma560.urdf");
+    let info = json(&coarm(&["robot", "info", &urdf, "--json"]));
+    let drive = |k: usize, field: &str| info["joints"][k][field].as_f64().unwrap();
+    for (k, jm, g) in [(0, 291e-6, 62.61), (1, 409e-6, 107.82)] {
+        let armature: f64 = jm * g * g;
+        assert!(
+            (drive(k, "armature") - armature).abs() < 1e-6 * armature,
+            "joint {k}"
+        );
+    }
+    // Joints 1..3 move (friction opposes q̇), 4..6 start from rest (it opposes q̈).
+    let (qd, qdd) = (
+        [1.0, -0.5, 0.2, 0.0, 0.0, 0.0],
+        [2.0, 1.0, -1.0, 3.0, -2.0, 1.0],
+    );
+    let text = |v: [f64; 6]| v.map(|x| x.to_string()).join(",");
+    let out = json(&coarm(&[
+        "robot",
+        "torque",
+        &urdf,
+        "--frame",
+        "tool",
+        "--q",
+        "0.1,0.5,-0.3,0.2,0.4,-0.6",
+        "--qd",
+        &text(qd),
+        "--qdd",
+        &text(qdd),
+        "--json",
+    ]));
+    let (tau, tau_drive, tau_motor) = (
+        floats(&out["tau"]),
+        floats(&out["tau_drive"]),
+        floats(&out["tau_motor"]),
+    );
+    for k in 0..6 {
+        let sliding = if qd[k] != 0.0 {
+            qd[k].signum()
+        } else {
+            qdd[k].signum()
+        };
+        let expected = drive(k, "armature") * qdd[k]
+            + drive(k, "damping") * qd[k]
+            + drive(k, "friction") * sliding;
+        assert!(
+            (tau_drive[k] - expected).abs() < 1e-9,
+            "joint {k}: {} vs {expected}",
+            tau_drive[k]
+        );
+        assert!(
+            (tau_motor[k] - tau[k] - tau_drive[k]).abs() < 1e-12,
+            "joint {k}"
+        );
+    }
+}

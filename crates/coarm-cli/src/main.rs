@@ -86,6 +86,13 @@ fn validate(path: &Path) -> Result<(), InputError> {
         let lines: Vec<String> = problems.iter().map(ToString::to_string).collect();
         return Err(InputError(lines.join("\n")));
     }
+    // Where each arm's locked joints are held, said when a value was clamped into limits.
+    for arm in s.arms.iter().filter(|a| a.robot.is_some()) {
+        let rig = coarm_carry::Rig::load(arm)?;
+        for l in rig.model.locked_joints().iter().filter(|l| l.clamped) {
+            println!("note: arm \"{}\": {}", rig.name, robot::locked_line(l));
+        }
+    }
     let robots = s.arms.iter().filter(|a| a.robot.is_some()).count();
     println!(
         "ok: {} ({} arms, {robots} with robots that reach their grasps; t = {} .. {} s)",

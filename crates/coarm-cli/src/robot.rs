@@ -151,13 +151,15 @@ fn info(path: &Path, chain: &ChainArgs, as_json: bool) -> Result<(), InputError>
         let joints: Vec<_> = model
             .joints()
             .iter()
-            .map(|j| {
+            .zip(model.drives())
+            .map(|(j, d)| {
                 json!({
                     "name": j.name, "type": kind(j.kind), "axis": v3(&j.axis),
                     "parent": j.parent_link, "child": j.child_link,
                     "lower": j.limits.lower.is_finite().then_some(j.limits.lower),
                     "upper": j.limits.upper.is_finite().then_some(j.limits.upper),
                     "velocity": j.limits.velocity, "effort": j.limits.effort,
+                    "armature": d.armature, "damping": d.damping, "friction": d.friction,
                 })
             })
             .collect();
@@ -211,6 +213,18 @@ fn info(path: &Path, chain: &ChainArgs, as_json: bool) -> Result<(), InputError>
         t.render(),
         model.frame_names().collect::<Vec<_>>().join(", ")
     );
+    if model.has_drives() {
+        let mut d = Table::new(&["drive", "armature", "damping", "friction"]);
+        for (j, drive) in model.joints().iter().zip(model.drives()) {
+            d.row(vec![
+                j.name.clone(),
+                num(drive.armature, 6),
+                num(drive.damping, 6),
+                num(drive.friction, 6),
+            ]);
+        }
+        print!("{}", d.render());
+    }
     for m in model.mimic_joints() {
         println!(
             "mimic joint {} ({}): q = {} * q({}) + {}",
@@ -231,7 +245,7 @@ fn info(path: &Path, chain: &ChainArgs, as_json: bool) -> Result<(), InputError>
 }
 
 /// One line about a locked joint.
-fn locked_line(l: &LockedJoint) -> String {
+pub(crate) fn locked_line(l: &LockedJoint) -> String {
     let clamped = if l.clamped {
         format!(" (clamped from {})", num(l.requested, 6))
     } else {
@@ -315,6 +329,12 @@ fn torque(a: &TorqueArgs) -> Result<(), InputError> {
         .gravity_torques(&mut data, &q, &gravity)
         .map_err(failed)?
         .clone();
+    // What the drives add (armature, damping, Coulomb friction), and the motors' total.
+    let mut tau_drive = coarm_robot::nalgebra::DVector::zeros(n);
+    model
+        .drive_torques(&qd, &qdd, &mut tau_drive)
+        .map_err(failed)?;
+    let tau_motor = &tau + &tau_drive;
     let r = pose.rotation.to_rotation_matrix();
     let rotation: Vec<[f64; 3]> = (0..3).map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]).collect();
     let jac_rows: Vec<Vec<f64>> = (0..6)
@@ -324,6 +344,7 @@ fn torque(a: &TorqueArgs) -> Result<(), InputError> {
         let out = json!({
             "frame": a.frame, "position": v3(&pose.translation.vector), "rotation": rotation,
             "jacobian": jac_rows, "tau": tau.as_slice(), "tau_gravity": tau_gravity.as_slice(),
+            "tau_drive": tau_drive.as_slice(), "tau_motor": tau_motor.as_slice(),
         });
         println!(
             "{}",
@@ -344,6 +365,8 @@ fn torque(a: &TorqueArgs) -> Result<(), InputError> {
         "joint",
         "τ",
         "τ gravity",
+        "τ drive",
+        "τ motor",
         "J vx",
         "vy",
         "vz",
@@ -352,7 +375,13 @@ fn torque(a: &TorqueArgs) -> Result<(), InputError> {
         "ωz",
     ]);
     for (k, j) in model.joints().iter().enumerate() {
-        let mut row = vec![j.name.clone(), num(tau[k], 4), num(tau_gravity[k], 4)];
+        let mut row = vec![
+            j.name.clone(),
+            num(tau[k], 4),
+            num(tau_gravity[k], 4),
+            num(tau_drive[k], 4),
+            num(tau_motor[k], 4),
+        ];
         row.extend((0..6).map(|i| num(jac[(i, k)], 4)));
         t.row(row);
     }
