@@ -23,6 +23,7 @@ use coarm_scene::Scene;
 use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3, Vector6};
 
 use crate::check::Peak;
+use crate::run::evaluation as eval;
 use crate::{ArmRef, CarryError, Rig, Sample};
 
 /// A held joint that carries an arm: its name, the arms it carries, and the torque (N·m, or
@@ -306,11 +307,4 @@ fn held_value(scene: &Scene, rig: &Rig, joint: &coarm_robot::Joint) -> f64 {
         .and_then(|r| r.locked.get(&joint.name).copied())
         .unwrap_or(0.0);
     joint.limits.clamp(asked)
-}
-
-fn eval(rig: &Rig, error: coarm_robot::RobotError) -> CarryError {
-    CarryError::Evaluation {
-        arm: rig.name.clone(),
-        error: Box::new(error),
-    }
 }

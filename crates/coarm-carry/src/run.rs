@@ -295,7 +295,7 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
 }
 
 /// A robot evaluation that failed: a bug or inconsistent dimensions.
-fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryError {
+pub(crate) fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryError {
     CarryError::Evaluation {
         arm: rig.name.clone(),
         error: Box::new(error),

@@ -152,26 +152,18 @@ impl Model {
 /// Each moving joint's drive, from the URDF text's `<dynamics>` and Drake `<transmission>`
 /// elements (see the module documentation), in the order of `model`'s q.
 pub(crate) fn read_drives(text: &str, model: &Model) -> Result<Vec<Drive>, RobotError> {
-    let root: xml::Element = text
-        .parse()
-        .map_err(|e: xml::BuilderError| RobotError::DriveXml(e.to_string()))?;
+    let found = scan(text).map_err(|e| RobotError::DriveXml(e.to_string()))?;
     let mut drives = vec![Drive::NONE; model.dof()];
-    for joint in root.get_children("joint", None) {
-        let (Some(name), Some(dynamics)) = (
-            joint.get_attribute("name", None),
-            joint.get_child("dynamics", None),
-        ) else {
-            continue;
-        };
+    for (name, damping, friction) in &found.dynamics {
         // A fixed joint does not move: its friction never acts.
         if let Some(j) = model.joint_index(name) {
-            drives[j].damping = number_attribute(dynamics, "dynamics", "damping", name, 0.0)?;
-            drives[j].friction = number_attribute(dynamics, "dynamics", "friction", name, 0.0)?;
+            drives[j].damping = number("dynamics", "damping", damping.as_deref(), name, 0.0)?;
+            drives[j].friction = number("dynamics", "friction", friction.as_deref(), name, 0.0)?;
         }
     }
     let mut seen = vec![false; model.dof()];
-    for transmission in root.get_children("transmission", None) {
-        let Some((name, armature)) = transmission_armature(transmission)? else {
+    for t in &found.transmissions {
+        let Some((name, armature)) = t.armature()? else {
             continue;
         };
         // A joint locked by a reduction to a chain does not move: its rotor never turns.
@@ -190,45 +182,149 @@ pub(crate) fn read_drives(text: &str, model: &Model) -> Result<Vec<Drive>, Robot
     Ok(drives)
 }
 
-/// The joint a `<transmission>` drives and its armature I_m·G², when its `<actuator>`
-/// gives a `<drake:rotor_inertia>` (`None` otherwise: a transmission for other tools).
-fn transmission_armature(t: &xml::Element) -> Result<Option<(&str, f64)>, RobotError> {
-    let Some(actuator) = t.get_child("actuator", None) else {
-        return Ok(None);
-    };
-    let Some(rotor) = actuator.get_child("rotor_inertia", Some(DRAKE_NAMESPACE)) else {
-        return Ok(None);
-    };
-    let label = t.get_attribute("name", None).unwrap_or("(unnamed)");
-    let joint = t
-        .get_child("joint", None)
-        .and_then(|j| j.get_attribute("name", None))
-        .ok_or_else(|| RobotError::TransmissionWithoutJoint(label.to_string()))?;
-    let inertia = number_attribute(rotor, "drake:rotor_inertia", "value", joint, f64::NAN)?;
-    let ratio = match actuator.get_child("gear_ratio", Some(DRAKE_NAMESPACE)) {
-        Some(g) => number_attribute(g, "drake:gear_ratio", "value", joint, f64::NAN)?,
-        None => 1.0,
-    };
-    if !ratio.is_finite() {
-        return Err(RobotError::InvalidDrive {
-            joint: joint.to_string(),
-            field: "gear_ratio",
-            value: ratio,
-        });
-    }
-    Ok(Some((joint, inertia * ratio * ratio)))
+/// What a URDF says of drives, as written: per `<joint>`, its name and `<dynamics>`
+/// attributes; per `<transmission>`, what makes its armature.
+#[derive(Default)]
+struct Found {
+    dynamics: Vec<(String, Option<String>, Option<String>)>,
+    transmissions: Vec<Transmission>,
 }
 
-/// The number in attribute `attribute` of `element` (`default` when absent); `label`
-/// (the element's tag) and `joint` name it in the error.
-fn number_attribute(
-    element: &xml::Element,
+/// A `<transmission>`: its name, the first `<joint>`'s name, and its first `<actuator>`'s
+/// `<drake:rotor_inertia value>` and `<drake:gear_ratio value>`.
+#[derive(Default)]
+struct Transmission {
+    name: Option<String>,
+    joint: Option<String>,
+    actuators: usize,
+    /// `Some` when the element is there, with its `value` when given.
+    rotor_inertia: Option<Option<String>>,
+    gear_ratio: Option<Option<String>>,
+}
+
+impl Transmission {
+    /// The joint it drives and its armature I_m·G², when its `<actuator>` gives a
+    /// `<drake:rotor_inertia>` (`None` otherwise: a transmission for other tools).
+    fn armature(&self) -> Result<Option<(&str, f64)>, RobotError> {
+        let Some(rotor) = &self.rotor_inertia else {
+            return Ok(None);
+        };
+        let label = self.name.as_deref().unwrap_or("(unnamed)");
+        let joint = self
+            .joint
+            .as_deref()
+            .ok_or_else(|| RobotError::TransmissionWithoutJoint(label.to_string()))?;
+        let inertia = number(
+            "drake:rotor_inertia",
+            "value",
+            rotor.as_deref(),
+            joint,
+            f64::NAN,
+        )?;
+        let ratio = match &self.gear_ratio {
+            Some(g) => number("drake:gear_ratio", "value", g.as_deref(), joint, f64::NAN)?,
+            None => 1.0,
+        };
+        if !ratio.is_finite() {
+            return Err(RobotError::InvalidDrive {
+                joint: joint.to_string(),
+                field: "gear_ratio",
+                value: ratio,
+            });
+        }
+        Ok(Some((joint, inertia * ratio * ratio)))
+    }
+}
+
+/// One streaming pass over the text (quick-xml, namespaces resolved), keeping only the
+/// elements above.
+fn scan(text: &str) -> Result<Found, quick_xml::Error> {
+    use quick_xml::events::{BytesStart, Event};
+    use quick_xml::name::{Namespace, ResolveResult};
+
+    let attribute = |e: &BytesStart, key: &[u8]| -> Result<Option<String>, quick_xml::Error> {
+        match e.try_get_attribute(key)? {
+            Some(a) => Ok(Some(a.unescape_value()?.into_owned())),
+            None => Ok(None),
+        }
+    };
+    let mut reader = quick_xml::NsReader::from_str(text);
+    let mut found = Found::default();
+    // Local names of the open elements, the root `<robot>` first.
+    let mut open: Vec<Vec<u8>> = Vec::new();
+    loop {
+        let (ns, event) = reader.read_resolved_event()?;
+        let drake =
+            matches!(ns, ResolveResult::Bound(Namespace(n)) if n == DRAKE_NAMESPACE.as_bytes());
+        let (e, empty) = match event {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(_) => {
+                open.pop();
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let local = e.local_name().as_ref().to_vec();
+        let parents: Vec<&[u8]> = open.iter().map(Vec::as_slice).collect();
+        match (parents.as_slice(), local.as_slice()) {
+            ([_], b"joint") if !drake => {
+                let name = attribute(&e, b"name")?.unwrap_or_default();
+                found.dynamics.push((name, None, None));
+            }
+            ([_, b"joint"], b"dynamics") if !drake => {
+                if let Some(last) = found.dynamics.last_mut() {
+                    last.1 = attribute(&e, b"damping")?;
+                    last.2 = attribute(&e, b"friction")?;
+                }
+            }
+            ([_], b"transmission") if !drake => {
+                found.transmissions.push(Transmission {
+                    name: attribute(&e, b"name")?,
+                    ..Transmission::default()
+                });
+            }
+            ([_, b"transmission"], b"joint") if !drake => {
+                if let Some(t) = found.transmissions.last_mut().filter(|t| t.joint.is_none()) {
+                    t.joint = attribute(&e, b"name")?;
+                }
+            }
+            ([_, b"transmission"], b"actuator") if !drake => {
+                if let Some(t) = found.transmissions.last_mut() {
+                    t.actuators += 1;
+                }
+            }
+            ([_, b"transmission", b"actuator"], b"rotor_inertia" | b"gear_ratio") if drake => {
+                if let Some(t) = found.transmissions.last_mut().filter(|t| t.actuators == 1) {
+                    let slot = match local.as_slice() {
+                        b"rotor_inertia" => &mut t.rotor_inertia,
+                        _ => &mut t.gear_ratio,
+                    };
+                    if slot.is_none() {
+                        *slot = Some(attribute(&e, b"value")?);
+                    }
+                }
+            }
+            _ => {}
+        }
+        if !empty {
+            open.push(local);
+        }
+    }
+    Ok(found)
+}
+
+/// The number in attribute `attribute` (`default` when absent); `label` (the element's
+/// tag) and `joint` name it in the error.
+fn number(
     label: &str,
     attribute: &'static str,
+    text: Option<&str>,
     joint: &str,
     default: f64,
 ) -> Result<f64, RobotError> {
-    match element.get_attribute(attribute, None) {
+    match text {
         None => Ok(default),
         Some(text) => text.trim().parse().map_err(|_| RobotError::DriveNumber {
             joint: joint.to_string(),
