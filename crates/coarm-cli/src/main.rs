@@ -6,6 +6,8 @@ mod distribute;
 mod internal;
 mod limits;
 mod log;
+mod new;
+mod place;
 mod report;
 mod robot;
 mod trace;
@@ -63,6 +65,13 @@ enum Command {
     /// Vary keys of a scene over a grid or at random, every row checked as `check` does;
     /// `merge` joins the shards of a cluster run. Exit 0 done, 2 bad input, 130 on Ctrl-C.
     Sweep(coarm_sweep::cli::Args),
+    /// Each arm's base pose (x, y, yaw) that maximises the carry's torque margin with
+    /// joints inside their limits, no collision and J far from singular; writes the scene.
+    /// Exit 0 when the placed scene passes `check`, 1 when no placement found does.
+    Place(place::Args),
+    /// Write a complete, commented scene from a box and the arms' URDFs: grasps on the
+    /// named faces, a lift, every base placed as `place` does. Exit as `place`.
+    New(new::Args),
     /// Print the JSON Schema of the scene format (for editors: completion and checks).
     Schema,
 }
@@ -150,6 +159,8 @@ fn main() -> ExitCode {
         Command::Sweep(args) => {
             return exit(coarm_sweep::cli::run(args).map_err(|e| InputError(e.to_string())));
         }
+        Command::Place(args) => return exit(place::run(&args)),
+        Command::New(args) => return exit(new::run(&args)),
         Command::Schema => {
             print!("{}", coarm_scene::json_schema());
             Ok(())
