@@ -5,7 +5,7 @@
 //! (`cargo test --release -p coarm-cli --test place`); a debug build takes minutes.
 
 mod common;
-use common::{ROOT, coarm, scene, variant};
+use common::{ROOT, coarm, variant};
 use serde_json::Value;
 use std::path::Path;
 
@@ -229,7 +229,7 @@ fn a_new_scene_passes_check_and_holds_the_scara_s_tool_vertical() {
     // The SCARA's grasp frame: z straight down, on the −y face's centre.
     let scara = &scene.arms[0].grasp;
     assert!((scara.offset() - nalgebra::Vector3::new(0.0, -0.2, 0.0)).norm() < 1e-12);
-    let e_z = scara.rotation().row(2).transpose();
+    let e_z = scara.rotation().matrix().row(2).transpose();
     assert!(
         (e_z - nalgebra::Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-9,
         "{e_z}"

@@ -3,7 +3,9 @@
 
 use crate::report::{Table, num};
 use crate::{InputError, load_scene};
-use coarm_place::{Assessment, BasePose, Placement, Problem, Requirements, place, write_bases};
+use coarm_place::{
+    Assessment, BasePose, Placement, Problem, Requirements, move_urdfs, place, write_bases,
+};
 use coarm_scene::Scene;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -53,7 +55,28 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     let out = args.output.as_deref().unwrap_or(&args.scene);
     let text = std::fs::read_to_string(&args.scene)
         .map_err(|e| InputError(format!("{}: {e}", args.scene.display())))?;
-    let edited = placed_text(&text, &args.scene, &problem, &placement)?;
+    let mut edited = placed_text(&text, &args.scene, &problem, &placement)?;
+    let folder = |p: &Path| {
+        let parent = p
+            .parent()
+            .filter(|f| !f.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::canonicalize(parent).ok()
+    };
+    if folder(out) != folder(&args.scene) {
+        // Relative URDF paths start at the scene's folder: rewritten for the new one.
+        let urdfs: Vec<(String, PathBuf)> = scene
+            .arms
+            .iter()
+            .filter_map(|a| Some((a.name.clone(), a.robot.as_ref()?.urdf.clone())))
+            .collect();
+        let into = out
+            .parent()
+            .filter(|f| !f.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        edited = move_urdfs(&edited, &args.scene.display().to_string(), &urdfs, into)
+            .map_err(to_input)?;
+    }
     write_whole(out, &edited)?;
     let seconds = clock.elapsed().as_secs_f64();
     print!("{}", summary(&scene, &problem.req, &placement, seconds));

@@ -2,13 +2,14 @@
 //! each arm's grasp on a named face with a tool orientation its kinematics can hold,
 //! a lift as the trajectory, and every base placed by [`crate::place`].
 
+use crate::edit::relative;
 use crate::reach::Workspace;
 use crate::{PlaceError, Placement, Problem, Requirements, place, write_bases};
 use coarm_robot::Model;
 use coarm_scene::Scene;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::fmt::Write;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 /// The carried box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -547,37 +548,6 @@ fn text(
     Ok(s)
 }
 
-/// `path` as seen from `folder` (both made absolute against the working directory).
-fn relative(path: &Path, folder: &Path) -> PathBuf {
-    let absolute = |p: &Path| {
-        let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-        p.components().fold(PathBuf::new(), |mut acc, c| {
-            match c {
-                Component::ParentDir => {
-                    acc.pop();
-                }
-                Component::CurDir => {}
-                c => acc.push(c),
-            }
-            acc
-        })
-    };
-    let (p, f) = (absolute(path), absolute(folder));
-    let common = p
-        .components()
-        .zip(f.components())
-        .take_while(|(a, b)| a == b)
-        .count();
-    let mut rel = PathBuf::new();
-    for _ in f.components().skip(common) {
-        rel.push("..");
-    }
-    for c in p.components().skip(common) {
-        rel.push(c);
-    }
-    rel
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -664,18 +634,6 @@ mod tests {
         assert_eq!(
             holds(GraspSpec::Face(Face::Top), &object, &puma)[0].l,
             Vector3::new(0.0, 0.0, 0.1)
-        );
-    }
-
-    #[test]
-    fn relative_paths_climb_out_of_the_scene_s_folder() {
-        assert_eq!(
-            relative(Path::new("/a/robots/x.urdf"), Path::new("/a/scenes")),
-            Path::new("../robots/x.urdf")
-        );
-        assert_eq!(
-            relative(Path::new("/a/x.urdf"), Path::new("/a")),
-            Path::new("x.urdf")
         );
     }
 }

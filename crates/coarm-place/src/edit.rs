@@ -4,6 +4,7 @@
 
 use crate::PlaceError;
 use crate::pose::BasePose;
+use std::path::{Component, Path, PathBuf};
 use toml_edit::{DocumentMut, InlineTable, Item, Value};
 
 /// The scene text with arm `name`'s base at `pose` (for each pair), `note` as the base
@@ -42,6 +43,7 @@ pub fn write_bases(
             "rpy_deg",
             [pose.roll, pose.pitch, pose.yaw].map(|a| (a.to_degrees() * 100.0).round() / 100.0),
         );
+        base.fmt();
         let mut value = Value::InlineTable(base);
         let prefix = table
             .get("base")
@@ -78,6 +80,69 @@ fn set(table: &mut InlineTable, key: &str, xs: [f64; 3]) {
     table.insert(key, value);
 }
 
+/// The scene text with every arm's `urdf` written relative to `folder` (where the text
+/// will be saved); `urdfs` are the arms' URDF paths, by name, as the scene resolved them.
+pub fn move_urdfs(
+    text: &str,
+    file: &str,
+    urdfs: &[(String, PathBuf)],
+    folder: &Path,
+) -> Result<String, PlaceError> {
+    let edit = |message: String| PlaceError::Edit {
+        file: file.to_string(),
+        message,
+    };
+    let mut doc: DocumentMut = text
+        .parse()
+        .map_err(|e: toml_edit::TomlError| edit(e.to_string()))?;
+    let Some(arms) = doc.get_mut("arm").and_then(Item::as_array_of_tables_mut) else {
+        return Ok(text.to_string());
+    };
+    for table in arms.iter_mut() {
+        let name = table.get("name").and_then(Item::as_str).map(str::to_string);
+        let Some((_, urdf)) = urdfs.iter().find(|(n, _)| Some(n) == name.as_ref()) else {
+            continue;
+        };
+        if let Some(Item::Value(old)) = table.get_mut("urdf") {
+            let mut value = Value::from(relative(urdf, folder).display().to_string());
+            *value.decor_mut() = old.decor().clone();
+            *old = value;
+        }
+    }
+    Ok(doc.to_string())
+}
+
+/// `path` as seen from `folder` (both made absolute against the working directory).
+pub(crate) fn relative(path: &Path, folder: &Path) -> PathBuf {
+    let absolute = |p: &Path| {
+        let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        p.components().fold(PathBuf::new(), |mut acc, c| {
+            match c {
+                Component::ParentDir => {
+                    acc.pop();
+                }
+                Component::CurDir => {}
+                c => acc.push(c),
+            }
+            acc
+        })
+    };
+    let (p, f) = (absolute(path), absolute(folder));
+    let common = p
+        .components()
+        .zip(f.components())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let mut rel = PathBuf::new();
+    for _ in f.components().skip(common) {
+        rel.push("..");
+    }
+    for c in p.components().skip(common) {
+        rel.push(c);
+    }
+    rel
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,6 +175,18 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "s.toml: expected an [[arm]] named \"c\", found none"
+        );
+    }
+
+    #[test]
+    fn relative_paths_climb_out_of_the_scene_s_folder() {
+        assert_eq!(
+            relative(Path::new("/a/robots/x.urdf"), Path::new("/a/scenes")),
+            Path::new("../robots/x.urdf")
+        );
+        assert_eq!(
+            relative(Path::new("/a/x.urdf"), Path::new("/a")),
+            Path::new("x.urdf")
         );
     }
 }

@@ -19,7 +19,7 @@ pub mod reach;
 pub mod search;
 
 pub use assess::{Assessment, Requirements};
-pub use edit::write_bases;
+pub use edit::{move_urdfs, write_bases};
 pub use error::PlaceError;
 pub use pose::BasePose;
 pub use problem::Problem;
