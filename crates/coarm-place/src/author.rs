@@ -251,11 +251,27 @@ pub fn create(
         .zip(&workspaces)
         .map(|((_, grasp), ws)| holds(*grasp, &spec.object, ws))
         .collect();
+    let rise = (spec.lift.min(0.0), spec.lift.max(0.0));
     let heights: Vec<f64> = choices
         .iter()
         .zip(&workspaces)
-        .map(|(c, ws)| floor.unwrap_or(c[0].l.z - ws.roomiest_height()))
-        .collect();
+        .zip(&spec.arms)
+        .map(|((c, ws), (arm, _))| match floor {
+            Some(z) => Ok(z),
+            None => ws
+                .mounting_height(rise)
+                .map(|h| c[0].l.z - h)
+                .ok_or_else(|| PlaceError::OutOfReach {
+                    arm: arm.name.clone(),
+                    why: format!(
+                        "a lift of {} m is more than its kinematics reach in height ({:.3} .. {:.3} m above its base)",
+                        spec.lift,
+                        ws.heights().0,
+                        ws.heights().1
+                    ),
+                }),
+        })
+        .collect::<Result<_, _>>()?;
     // Each arm's orientation: the one its search alone scores best (arms separate at
     // fixed shares: see `search`).
     let variants = choices.iter().map(Vec::len).max().unwrap_or(1);
@@ -508,7 +524,7 @@ fn text(
         let _ = writeln!(s, "[[arm]]\nname = \"{}\"", arm.name);
         let _ = writeln!(
             s,
-            "urdf = \"{}\"   # relative to this file",
+            "urdf = \"{}\"   # a relative path starts at this file's folder",
             relative(&arm.urdf, folder).display()
         );
         let _ = writeln!(s, "base = {{ xyz = [0.0, 0.0, {}] }}", f(heights[i]));

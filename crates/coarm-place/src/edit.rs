@@ -112,7 +112,8 @@ pub fn move_urdfs(
     Ok(doc.to_string())
 }
 
-/// `path` as seen from `folder` (both made absolute against the working directory).
+/// `path` as seen from `folder` (both made absolute against the working directory);
+/// absolute when they share no folder but the root.
 pub(crate) fn relative(path: &Path, folder: &Path) -> PathBuf {
     let absolute = |p: &Path| {
         let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
@@ -133,6 +134,10 @@ pub(crate) fn relative(path: &Path, folder: &Path) -> PathBuf {
         .zip(f.components())
         .take_while(|(a, b)| a == b)
         .count();
+    // Sharing only the root, a relative path would climb all the way up: absolute reads better.
+    if common <= 1 {
+        return p;
+    }
     let mut rel = PathBuf::new();
     for _ in f.components().skip(common) {
         rel.push("..");
@@ -187,6 +192,10 @@ mod tests {
         assert_eq!(
             relative(Path::new("/a/x.urdf"), Path::new("/a")),
             Path::new("x.urdf")
+        );
+        assert_eq!(
+            relative(Path::new("/a/x.urdf"), Path::new("/b/c")),
+            Path::new("/a/x.urdf")
         );
     }
 }

@@ -91,18 +91,28 @@ impl Workspace {
         (n > 0).then_some((lo, hi))
     }
 
-    /// The height above the base where the annulus is widest (ρ_max − ρ_min): where a
-    /// grasp has the most room around the arm.
-    pub fn roomiest_height(&self) -> f64 {
+    /// The height above the base for a grasp that rises `rise.0 ..= rise.1` (m) from
+    /// its start: where the narrowest annulus along the rise is widest (to 1 cm), and
+    /// among those the farthest from the heights the arm cannot reach. `None` when no
+    /// height holds the whole rise.
+    pub fn mounting_height(&self, rise: (f64, f64)) -> Option<f64> {
         let (lo, hi) = self.heights();
-        let bands = ((hi - lo) / BAND).ceil().max(1.0) as usize;
-        (0..=bands)
-            .map(|b| lo + b as f64 * BAND)
-            .filter_map(|h| self.annulus(h).map(|(a, b)| (h, b - a)))
-            .fold((0.0, f64::NEG_INFINITY), |best, (h, w)| {
-                if w > best.1 { (h, w) } else { best }
+        let steps = ((hi - lo) / (BAND / 2.0)).ceil().max(0.0) as usize;
+        let mid = 0.5 * (rise.0 + rise.1);
+        (0..=steps)
+            .map(|k| lo + k as f64 * BAND / 2.0)
+            .filter_map(|h| {
+                let width = [rise.0, mid, rise.1]
+                    .iter()
+                    .map(|dz| self.annulus(h + dz).map(|(a, b)| b - a))
+                    .collect::<Option<Vec<f64>>>()?
+                    .into_iter()
+                    .fold(f64::INFINITY, f64::min);
+                let room = (h + rise.0 - lo).min(hi - (h + rise.1));
+                Some((h, (width * 100.0).round(), room))
             })
-            .0
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)))
+            .map(|best| best.0)
     }
 
     /// A grasp-frame axis (0 = x, 1 = y, 2 = z) that points the same way in the base
@@ -165,6 +175,25 @@ mod tests {
                 .fixed_axis()
                 .is_none()
         );
+    }
+
+    #[test]
+    fn a_scara_is_mounted_with_its_lift_inside_its_quill_stroke() {
+        // The Adept One's grasp heights are its quill stroke; a 0.1 m lift must fit
+        // inside it with the most room at both ends.
+        let ws = Workspace::of(&rigs("wang1997_board.toml")[0]);
+        let (lo, hi) = ws.heights();
+        let h = ws.mounting_height((0.0, 0.1)).unwrap();
+        assert!(
+            h >= lo && h + 0.1 <= hi,
+            "{lo} <= {h} .. {} <= {hi}",
+            h + 0.1
+        );
+        assert!(
+            (h - lo - (hi - (h + 0.1))).abs() <= BAND / 2.0,
+            "centred: {lo} {h} {hi}"
+        );
+        assert_eq!(ws.mounting_height((0.0, hi - lo + 0.1)), None);
     }
 
     #[test]
