@@ -27,14 +27,19 @@ pub struct Args {
     #[arg(long = "grasp", value_name = "NAME=FACE|LX,LY,LZ,R,P,Y")]
     grasps: Vec<String>,
     /// How far the box is lifted (m).
-    #[arg(long, value_name = "DZ", default_value_t = 0.1)]
+    #[arg(
+        long,
+        value_name = "DZ",
+        default_value_t = 0.1,
+        allow_negative_numbers = true
+    )]
     lift: f64,
     /// In how long (s), rest to rest.
     #[arg(long, value_name = "T", default_value_t = 2.0)]
     duration: f64,
     /// Put every base on the floor at this height (m; the box starts at z = 0); default:
     /// each arm on a pedestal at the height where its kinematics have most room.
-    #[arg(long, value_name = "Z")]
+    #[arg(long, value_name = "Z", allow_negative_numbers = true)]
     floor: Option<f64>,
 }
 

@@ -22,11 +22,11 @@ pub struct Args {
     arms: Vec<String>,
     /// Put the placed bases on the floor at this height (m, world z); default: each
     /// base keeps its height (its mounting) in the scene.
-    #[arg(long, value_name = "Z")]
+    #[arg(long, value_name = "Z", allow_negative_numbers = true)]
     floor: Option<f64>,
     /// Keep every base at least this far (m, horizontally) from the object's centre at
     /// the start; default: half the diagonal of the object's box footprint.
-    #[arg(long = "keep-out", value_name = "R")]
+    #[arg(long = "keep-out", value_name = "R", allow_negative_numbers = true)]
     keep_out: Option<f64>,
     /// Every joint stays this fraction of its range from each position limit.
     #[arg(long = "joint-margin", value_name = "FRACTION", default_value_t = Requirements::default().joint_margin)]
