@@ -14,13 +14,8 @@ pub fn write_bases(
     file: &str,
     bases: &[(String, BasePose, String)],
 ) -> Result<String, PlaceError> {
-    let edit = |message: String| PlaceError::Edit {
-        file: file.to_string(),
-        message,
-    };
-    let mut doc: DocumentMut = text
-        .parse()
-        .map_err(|e: toml_edit::TomlError| edit(e.to_string()))?;
+    let edit = |message: String| edit_error(file, message);
+    let mut doc = document(text, file)?;
     let arms = doc
         .get_mut("arm")
         .and_then(Item::as_array_of_tables_mut)
@@ -68,6 +63,20 @@ pub fn write_bases(
     Ok(doc.to_string())
 }
 
+/// A problem editing scene `file`.
+fn edit_error(file: &str, message: String) -> PlaceError {
+    PlaceError::Edit {
+        file: file.to_string(),
+        message,
+    }
+}
+
+/// The scene text as an editable TOML document.
+fn document(text: &str, file: &str) -> Result<DocumentMut, PlaceError> {
+    text.parse()
+        .map_err(|e: toml_edit::TomlError| edit_error(file, e.to_string()))
+}
+
 /// Sets `key` of an inline table to three numbers, keeping the old value's spacing.
 fn set(table: &mut InlineTable, key: &str, xs: [f64; 3]) {
     // −0.0 reads as 0.0 (adding 0.0 drops the sign of a zero).
@@ -88,13 +97,7 @@ pub fn move_urdfs(
     urdfs: &[(String, PathBuf)],
     folder: &Path,
 ) -> Result<String, PlaceError> {
-    let edit = |message: String| PlaceError::Edit {
-        file: file.to_string(),
-        message,
-    };
-    let mut doc: DocumentMut = text
-        .parse()
-        .map_err(|e: toml_edit::TomlError| edit(e.to_string()))?;
+    let mut doc = document(text, file)?;
     let Some(arms) = doc.get_mut("arm").and_then(Item::as_array_of_tables_mut) else {
         return Ok(text.to_string());
     };
