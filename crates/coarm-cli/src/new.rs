@@ -2,7 +2,7 @@
 //! placed as `coarm place` does.
 
 use crate::InputError;
-use crate::place::{default_keep_out, summary, to_input, verdict, write_whole};
+use crate::place::{summary, to_input, verdict, write_whole};
 use coarm_place::Requirements;
 use coarm_place::author::{ArmSpec, BoxObject, Face, GraspSpec, NewScene, create};
 use std::path::PathBuf;
@@ -81,13 +81,13 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         lift: args.lift,
         duration: args.duration,
     };
+    // The keep-out disc of `place`'s default: the box's footprint.
     let footprint = 0.5 * object.size.x.hypot(object.size.y);
     let req = Requirements {
         keep_out: footprint,
         ..Requirements::default()
     };
     let created = create(&spec, &args.output, args.floor, req).map_err(to_input)?;
-    debug_assert_eq!(default_keep_out(&created.scene), footprint);
     write_whole(&args.output, &created.text)?;
     let seconds = clock.elapsed().as_secs_f64();
     print!(

@@ -82,7 +82,7 @@ pub fn place(problem: &Problem) -> Result<Placement, PlaceError> {
         || problem.assess_all(&poses, dt),
         || problem.assess_all(&problem.start, dt),
     );
-    let kept_start = !result.better_than(&start, None) && start.better_than(&result, None);
+    let kept_start = start.better_than(&result, None);
     let (poses, result) = if kept_start {
         (problem.start.clone(), start.clone())
     } else {
