@@ -3,10 +3,12 @@
 
 use crate::collide::{Collisions, Contact};
 pub use crate::run::IkIssue;
+use crate::singular::SingularityWatch;
 use crate::xi::ArmEvidence;
 use crate::{ArmSample, CarryError, Rig, Run};
-use coarm_robot::{Joint, PackagePath};
+use coarm_robot::{Data, Joint, PackagePath};
 use coarm_scene::Scene;
+use nalgebra::Matrix6xX;
 
 /// A peak value and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,9 +210,6 @@ impl ArmReport {
                 failures.listed.push(issue.clone());
             }
         }
-        if let Some(s) = arm.sigma_min.filter(|s| *s < self.sigma_min.value) {
-            self.sigma_min = Peak { value: s, t };
-        }
         let carried = &arm.structural;
         self.structural
             .keep_max(carried.force.norm(), carried.moment.norm(), t);
@@ -308,8 +307,42 @@ impl Report {
     }
 }
 
+/// Each arm's kinematics at the sample's q, computed once for the collision test and
+/// the singularity watch: the link frames (in `data`) and the tool's Jacobian.
+struct ArmKinematics {
+    data: Vec<Data>,
+    jac: Vec<Matrix6xX<f64>>,
+}
+
+impl ArmKinematics {
+    fn new(rigs: &[Rig]) -> Self {
+        ArmKinematics {
+            data: rigs.iter().map(|r| r.model.new_data()).collect(),
+            jac: rigs.iter().map(|r| Matrix6xX::zeros(r.dof())).collect(),
+        }
+    }
+
+    fn update(&mut self, rigs: &[Rig], arms: &[ArmSample]) -> Result<(), CarryError> {
+        for (((rig, arm), data), jac) in
+            rigs.iter().zip(arms).zip(&mut self.data).zip(&mut self.jac)
+        {
+            rig.model
+                .frame_jacobian(data, arm.q.as_slice(), rig.tool, jac)
+                .map_err(|e| CarryError::Evaluation {
+                    arm: rig.name.clone(),
+                    error: Box::new(e),
+                })?;
+        }
+        Ok(())
+    }
+}
+
 /// Evaluates the carry with shares `xi` at every `dt` and gathers the report (collision
 /// meshes found through `packages`); `progress(done, total)` is called as samples complete.
+///
+/// The smallest singular value of each task Jacobian is watched by
+/// [`SingularityWatch`], which evaluates it only at the samples that can lower the
+/// minimum; collisions are tested by [`Collisions`]' broad phase first.
 pub fn check(
     scene: &Scene,
     rigs: &[Rig],
@@ -326,22 +359,24 @@ pub fn check(
         .collect();
     let mut evidence: Vec<ArmEvidence> = rigs.iter().map(ArmEvidence::new).collect();
     let mut collisions = Collisions::new(scene, rigs, packages)?;
-    let mut run = Run::new(scene, rigs, xi, dt)?.track_singularity(true);
+    let mut kinematics = ArmKinematics::new(rigs);
+    let mut watches = vec![SingularityWatch::default(); rigs.len()];
+    let mut run = Run::new(scene, rigs, xi, dt)?;
     let mut samples = 0;
     while let Some(sample) = run.next_sample()? {
         let t = sample.object.t;
-        for (((report, arm), rig), ev) in arms
-            .iter_mut()
-            .zip(&sample.arms)
-            .zip(rigs)
-            .zip(&mut evidence)
-        {
-            ev.add(rig, arm);
+        kinematics.update(rigs, &sample.arms)?;
+        for (k, ((report, arm), rig)) in arms.iter_mut().zip(&sample.arms).zip(rigs).enumerate() {
+            evidence[k].add(rig, arm);
             report.add(arm, t);
+            watches[k].add(&kinematics.jac[k], &rig.ik.mask, t);
         }
-        collisions.add(rigs, sample)?;
+        collisions.add(rigs, &kinematics.data, sample)?;
         samples += 1;
         progress(samples, total);
+    }
+    for (report, watch) in arms.iter_mut().zip(&watches) {
+        report.sigma_min = watch.min;
     }
     Ok(Report {
         scene: scene.name.clone(),

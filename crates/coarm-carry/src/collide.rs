@@ -5,9 +5,9 @@
 
 use crate::{ArmRef, CarryError, Rig, Sample};
 use coarm_robot::parry3d_f64::shape::SharedShape;
-use coarm_robot::{Collider, Data, PackagePath, rigid_with, shapes_overlap};
+use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
 use coarm_scene::Scene;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 
 /// Two bodies found overlapping.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,16 +26,72 @@ struct ArmShapes {
     collider: Collider,
     /// Per shape: moves with the tool (may touch the object).
     holds: Vec<bool>,
-    data: Data,
-    poses: Vec<Isometry3<f64>>,
+    /// World bounding sphere of each shape at this sample.
+    spheres: Vec<Sphere>,
+    /// A sphere holding all of them.
+    whole: Option<Sphere>,
 }
 
+/// The object's box in world: its pose and half extents, and a sphere holding it.
+struct ObjectBox {
+    shape: SharedShape,
+    half: Vector3<f64>,
+    pose: Isometry3<f64>,
+    sphere: Sphere,
+}
+
+impl ObjectBox {
+    /// True when the sphere reaches into the box (distance from its center to the
+    /// closest point of the box at most its radius).
+    fn reached_by(&self, s: &Sphere) -> bool {
+        let local = self.pose.inverse_transform_point(&s.center.into()).coords;
+        let outside = local.abs() - self.half;
+        outside.map(|d| d.max(0.0)).norm_squared() <= s.radius * s.radius
+    }
+}
+
+/// A sphere holding a set of spheres (`None` for none): the center of their box, the
+/// largest reach from it.
+fn enclosing(spheres: &[Sphere]) -> Option<Sphere> {
+    let first = spheres.first()?;
+    let (mut lo, mut hi) = (first.center, first.center);
+    for s in spheres {
+        let r = Vector3::repeat(s.radius);
+        lo = lo.inf(&(s.center - r));
+        hi = hi.sup(&(s.center + r));
+    }
+    let center = 0.5 * (lo + hi);
+    let radius = spheres
+        .iter()
+        .map(|s| (s.center - center).norm() + s.radius)
+        .fold(0.0, f64::max);
+    Some(Sphere {
+        center,
+        radius: radius + 1e-9 * (1.0 + radius),
+    })
+}
+
+/// Which pair a contact is between: (arm, shape, other arm or [`OBJECT`], its shape).
+type PairKey = (usize, usize, usize, usize);
+
+/// The "arm" index of the object in a [`PairKey`].
+const OBJECT: usize = usize::MAX;
+
 /// The collision geometry of a carry and the contacts seen so far.
+///
+/// Each sample, a broad phase keeps the pairs whose bounding spheres can touch: arms
+/// whose enclosing spheres overlap, then the shapes of each that reach the other's
+/// enclosing sphere, then their own spheres; a shape and the object when its sphere
+/// reaches into the object's box. Only those pairs go to parry's exact test, so the
+/// cost grows with the arms' neighbours, not with every pair of arms.
 pub struct Collisions {
     arms: Vec<ArmShapes>,
-    object: Option<SharedShape>,
-    /// Keyed by (arm, shape, arm or usize::MAX for the object, shape).
-    found: Vec<((usize, usize, usize, usize), Contact)>,
+    object: Option<ObjectBox>,
+    found: Vec<(PairKey, Contact)>,
+    /// This sample's overlapping pairs (reused).
+    hits: Vec<PairKey>,
+    /// Per arm pair, the shapes of each near the other (reused).
+    near: (Vec<usize>, Vec<usize>),
     /// Geometry that is not checked (missing or unreadable meshes), as
     /// `arm link: file (why)`.
     pub unchecked: Vec<String>,
@@ -69,61 +125,64 @@ impl Collisions {
                     .map(|u| format!("{} {u}", rig.name)),
             );
             arms.push(ArmShapes {
+                spheres: Vec::with_capacity(collider.shapes.len()),
                 collider,
                 holds,
-                data: rig.model.new_data(),
-                poses: Vec::new(),
+                whole: None,
             });
         }
-        let object = scene
-            .object_box
-            .map(|b| SharedShape::cuboid(b.x / 2.0, b.y / 2.0, b.z / 2.0));
+        let object = scene.object_box.map(|b| {
+            let half = Vector3::new(b.x, b.y, b.z) / 2.0;
+            let shape = SharedShape::cuboid(half.x, half.y, half.z);
+            ObjectBox {
+                sphere: Sphere::bounding(&shape, &Isometry3::identity()),
+                shape,
+                half,
+                pose: Isometry3::identity(),
+            }
+        });
         Ok(Collisions {
             arms,
             object,
             found: Vec::new(),
+            hits: Vec::new(),
+            near: (Vec::new(), Vec::new()),
             unchecked,
         })
     }
 
-    /// Checks one sample.
-    pub fn add(&mut self, rigs: &[Rig], sample: &Sample) -> Result<(), CarryError> {
+    /// Checks one sample; `kinematics[i]` holds arm i's forward kinematics at the
+    /// sample's q.
+    pub fn add(
+        &mut self,
+        rigs: &[Rig],
+        kinematics: &[Data],
+        sample: &Sample,
+    ) -> Result<(), CarryError> {
         let t = sample.object.t;
-        for ((a, rig), arm) in self.arms.iter_mut().zip(rigs).zip(&sample.arms) {
-            let eval = |e| CarryError::Evaluation {
-                arm: rig.name.clone(),
-                error: Box::new(e),
-            };
-            rig.model
-                .forward_kinematics(&mut a.data, arm.q.as_slice())
-                .map_err(eval)?;
+        for ((a, rig), data) in self.arms.iter_mut().zip(rigs).zip(kinematics) {
             a.collider
-                .world_poses(&a.data, &mut a.poses)
-                .map_err(eval)?;
+                .world_spheres(data, &mut a.spheres)
+                .map_err(|e| evaluation(rig, e))?;
+            a.whole = enclosing(&a.spheres);
         }
-        let object_pose = sample.object.pose();
-        let mut hits = Vec::new();
+        if let Some(object) = &mut self.object {
+            object.pose = sample.object.pose();
+            object.sphere.center = object.pose.translation.vector;
+        }
+        self.hits.clear();
         for i in 0..self.arms.len() {
-            let ai = &self.arms[i];
-            for (si, shape) in ai.collider.shapes.iter().enumerate() {
-                for (j, aj) in self.arms.iter().enumerate().skip(i + 1) {
-                    for (sj, other) in aj.collider.shapes.iter().enumerate() {
-                        if shapes_overlap(&shape.shape, &ai.poses[si], &other.shape, &aj.poses[sj])
-                        {
-                            hits.push((i, si, j, sj));
-                        }
-                    }
-                }
-                if let Some(object) = &self.object
-                    && !ai.holds[si]
-                    && shapes_overlap(&shape.shape, &ai.poses[si], object, &object_pose)
-                {
-                    hits.push((i, si, usize::MAX, 0));
-                }
+            for j in i + 1..self.arms.len() {
+                self.arm_pair(rigs, kinematics, i, j)?;
             }
+            self.arm_and_object(rigs, kinematics, i)?;
         }
-        for key in hits {
-            match self.found.iter_mut().find(|(k, _)| *k == key) {
+        // The order the pairs were once tested in: arm, shape, then the other arm's
+        // shapes and last the object.
+        self.hits.sort_unstable();
+        for k in 0..self.hits.len() {
+            let key = self.hits[k];
+            match self.found.iter_mut().find(|(f, _)| *f == key) {
                 Some((_, c)) => c.samples += 1,
                 None => {
                     let name = |arm: usize, shape: usize| {
@@ -132,21 +191,94 @@ impl Collisions {
                             rigs[arm].name, self.arms[arm].collider.shapes[shape].link
                         )
                     };
-                    let b = if key.2 == usize::MAX {
+                    let b = if key.2 == OBJECT {
                         "object".to_string()
                     } else {
                         name(key.2, key.3)
                     };
-                    self.found.push((
-                        key,
-                        Contact {
-                            a: name(key.0, key.1),
-                            b,
-                            first: t,
-                            samples: 1,
-                        },
-                    ));
+                    let contact = Contact {
+                        a: name(key.0, key.1),
+                        b,
+                        first: t,
+                        samples: 1,
+                    };
+                    self.found.push((key, contact));
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// The overlapping shapes of arms i < j.
+    fn arm_pair(
+        &mut self,
+        rigs: &[Rig],
+        kinematics: &[Data],
+        i: usize,
+        j: usize,
+    ) -> Result<(), CarryError> {
+        let (ai, aj) = (&self.arms[i], &self.arms[j]);
+        let (Some(wi), Some(wj)) = (ai.whole, aj.whole) else {
+            return Ok(());
+        };
+        if !wi.overlaps(&wj) {
+            return Ok(());
+        }
+        let (near_i, near_j) = &mut self.near;
+        near_i.clear();
+        near_i.extend((0..ai.spheres.len()).filter(|&s| ai.spheres[s].overlaps(&wj)));
+        near_j.clear();
+        near_j.extend((0..aj.spheres.len()).filter(|&s| aj.spheres[s].overlaps(&wi)));
+        for &si in near_i.iter() {
+            for &sj in near_j.iter() {
+                if !ai.spheres[si].overlaps(&aj.spheres[sj]) {
+                    continue;
+                }
+                let pose_i = ai
+                    .collider
+                    .world_pose(&kinematics[i], si)
+                    .map_err(|e| evaluation(&rigs[i], e))?;
+                let pose_j = aj
+                    .collider
+                    .world_pose(&kinematics[j], sj)
+                    .map_err(|e| evaluation(&rigs[j], e))?;
+                let (a, b) = (&ai.collider.shapes[si].shape, &aj.collider.shapes[sj].shape);
+                if shapes_intersect(a, &pose_i, b, &pose_j) {
+                    self.hits.push((i, si, j, sj));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The shapes of arm i, other than those that hold the object, that overlap it.
+    fn arm_and_object(
+        &mut self,
+        rigs: &[Rig],
+        kinematics: &[Data],
+        i: usize,
+    ) -> Result<(), CarryError> {
+        let (Some(object), a) = (&self.object, &self.arms[i]) else {
+            return Ok(());
+        };
+        if a.whole.is_none_or(|w| !w.overlaps(&object.sphere)) {
+            return Ok(());
+        }
+        for (s, sphere) in a.spheres.iter().enumerate() {
+            if a.holds[s] || !object.reached_by(sphere) {
+                continue;
+            }
+            let pose = a
+                .collider
+                .world_pose(&kinematics[i], s)
+                .map_err(|e| evaluation(&rigs[i], e))?;
+            if shapes_intersect(
+                &a.collider.shapes[s].shape,
+                &pose,
+                &object.shape,
+                &object.pose,
+            ) {
+                self.hits.push((i, s, OBJECT, 0));
             }
         }
         Ok(())
@@ -155,5 +287,13 @@ impl Collisions {
     /// The contacts found, in the order first seen.
     pub fn contacts(&self) -> Vec<Contact> {
         self.found.iter().map(|(_, c)| c.clone()).collect()
+    }
+}
+
+/// A robot evaluation that failed: a bug or inconsistent dimensions.
+fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryError {
+    CarryError::Evaluation {
+        arm: rig.name.clone(),
+        error: Box::new(error),
     }
 }

@@ -12,6 +12,7 @@ pub mod limits;
 pub mod optimal;
 mod rig;
 mod run;
+pub mod singular;
 mod task;
 pub mod xi;
 

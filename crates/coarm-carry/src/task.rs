@@ -1,7 +1,8 @@
 //! The joint-space task J x = b of one arm's tool frame: the joint rates and
 //! accelerations that produce a grasp's twist and acceleration (exact when square,
 //! least norm when redundant, least squares when the arm has too few joints), the part
-//! of a wrench no joint resists, and the Jacobian's smallest singular value.
+//! of a wrench no joint resists, and the Jacobian's smallest singular value (by
+//! [`crate::singular`]).
 //! Stack-only for arms of at most 6 joints.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
@@ -32,14 +33,9 @@ fn packed_rows(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) 
 
 /// `g` with ones on the diagonal from `size` on: a k × k system embedded in 6 × 6
 /// whose padding solves to zero.
-fn pad(g: Matrix6<f64>, size: usize) -> Matrix6<f64> {
-    pad_with(g, size, 1.0)
-}
-
-/// `g` with `value` on the diagonal from `size` on.
-fn pad_with(mut g: Matrix6<f64>, size: usize, value: f64) -> Matrix6<f64> {
+fn pad(mut g: Matrix6<f64>, size: usize) -> Matrix6<f64> {
     for i in size..6 {
-        g[(i, i)] = value;
+        g[(i, i)] = 1.0;
     }
     g
 }
@@ -178,33 +174,8 @@ pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6
     w - a * y
 }
 
-/// Smallest singular value of the masked task Jacobian (k rows, n columns): the square
-/// root of the smallest eigenvalue of the smaller Gram matrix, J Jᵀ (k × k) or Jᵀ J
-/// (n × n), by the symmetric eigensolver on the stack.
-pub(crate) fn smallest_singular_value(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {
-    let (rows, k) = masked_rows(mask);
-    let n = jac.ncols();
-    let mut g = Matrix6::zeros();
-    let size = k.min(n);
-    for i in 0..size {
-        for j in 0..size {
-            g[(i, j)] = if k <= n {
-                jac.row(rows[i]).dot(&jac.row(rows[j]))
-            } else {
-                rows[..k].iter().map(|&r| jac[(r, i)] * jac[(r, j)]).sum()
-            };
-        }
-    }
-    // Padding above every eigenvalue of the block keeps it out of the minimum.
-    let top = g.trace() + 1.0;
-    let eigen = pad_with(g, size, top).symmetric_eigenvalues();
-    eigen
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min)
-        .max(0.0)
-        .sqrt()
-}
+/// Smallest singular value of the masked task Jacobian, one sample at a time.
+pub(crate) use crate::singular::smallest_singular_value;
 
 #[cfg(test)]
 mod tests {

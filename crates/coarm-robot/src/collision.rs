@@ -1,5 +1,6 @@
 //! Collision geometry of a robot: the URDF's `<collision>` primitives as parry3d shapes
-//! and its collision meshes as their convex hulls, placed by forward kinematics.
+//! and its collision meshes as their convex hulls, placed by forward kinematics; each
+//! with a bounding sphere in its link frame, computed once, for broad phases.
 
 use crate::mesh::{MeshError, PackagePath, mesh_hull, resolve_mesh};
 use crate::urdf;
@@ -22,6 +23,39 @@ pub struct CollisionShape {
     pub origin: Isometry3<f64>,
     /// The shape.
     pub shape: SharedShape,
+    /// A sphere holding the shape, in the link frame (parry's local bounding sphere
+    /// placed by `origin`, its radius raised by a rounding margin).
+    pub bound: Sphere,
+}
+
+/// A sphere: center and radius (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sphere {
+    /// Center.
+    pub center: Vector3<f64>,
+    /// Radius.
+    pub radius: f64,
+}
+
+impl Sphere {
+    /// True when the two spheres overlap (touching counts).
+    #[inline]
+    pub fn overlaps(&self, other: &Sphere) -> bool {
+        let r = self.radius + other.radius;
+        (self.center - other.center).norm_squared() <= r * r
+    }
+
+    /// The bounding sphere of `shape` placed at `origin`, its radius raised by a
+    /// rounding margin so that it holds the shape wherever it is moved.
+    pub fn bounding(shape: &SharedShape, origin: &Isometry3<f64>) -> Sphere {
+        let local = shape.compute_local_bounding_sphere();
+        let c = local.center;
+        let radius = local.radius;
+        Sphere {
+            center: (origin * nalgebra::Point3::new(c.x, c.y, c.z)).coords,
+            radius: radius + 1e-9 * (1.0 + radius),
+        }
+    }
 }
 
 impl std::fmt::Debug for CollisionShape {
@@ -79,6 +113,7 @@ impl Collider {
                         link: link.name.clone(),
                         frame,
                         origin,
+                        bound: Sphere::bounding(&shape, &origin),
                         shape,
                     }),
                     Err((filename, reason)) => collider.unchecked.push(UncheckedGeometry {
@@ -103,6 +138,30 @@ impl Collider {
             out.push(data.frame_pose(s.frame)? * s.origin);
         }
         Ok(())
+    }
+
+    /// World bounding spheres of every shape, from the forward kinematics held in `data`
+    /// (one rotation and translation each: no pose is built).
+    pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
+        out.clear();
+        for s in &self.shapes {
+            let at = data.frames.get(s.frame.0).ok_or(RobotError::UnknownFrame {
+                id: s.frame.0,
+                count: data.frames.len(),
+            })?;
+            let (r, p) = data.kin.place(at);
+            out.push(Sphere {
+                center: p + r * s.bound.center,
+                radius: s.bound.radius,
+            });
+        }
+        Ok(())
+    }
+
+    /// World pose of shape `k`, from the forward kinematics held in `data`.
+    pub fn world_pose(&self, data: &Data, k: usize) -> Result<Isometry3<f64>, RobotError> {
+        let s = &self.shapes[k];
+        Ok(data.frame_pose(s.frame)? * s.origin)
     }
 }
 
@@ -163,15 +222,19 @@ pub fn shapes_overlap(
     b: &SharedShape,
     pose_b: &Isometry3<f64>,
 ) -> bool {
-    let (pa, pb) = (parry_pose(pose_a), parry_pose(pose_b));
     // Bounding spheres first: most pairs are far apart.
-    let (sa, sb) = (
-        a.compute_bounding_sphere(&pa),
-        b.compute_bounding_sphere(&pb),
-    );
-    if (sa.center - sb.center).length() > sa.radius + sb.radius {
-        return false;
-    }
+    Sphere::bounding(a, pose_a).overlaps(&Sphere::bounding(b, pose_b))
+        && shapes_intersect(a, pose_a, b, pose_b)
+}
+
+/// [`shapes_overlap`] without its bounding-sphere test, for pairs a broad phase kept.
+pub fn shapes_intersect(
+    a: &SharedShape,
+    pose_a: &Isometry3<f64>,
+    b: &SharedShape,
+    pose_b: &Isometry3<f64>,
+) -> bool {
+    let (pa, pb) = (parry_pose(pose_a), parry_pose(pose_b));
     query::intersection_test(&pa, a.as_ref(), &pb, b.as_ref()).is_ok_and(|r| r.intersecting)
 }
 

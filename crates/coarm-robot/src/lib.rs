@@ -42,7 +42,8 @@ mod urdf;
 mod xml_filter;
 
 pub use collision::{
-    Collider, CollisionShape, UncheckedGeometry, parry_pose, rigid_with, shapes_overlap,
+    Collider, CollisionShape, Sphere, UncheckedGeometry, parry_pose, rigid_with, shapes_intersect,
+    shapes_overlap,
 };
 pub use data::Data;
 pub use drives::{DRAKE_NAMESPACE, Drive, REST_ACCELERATION, REST_RATE, sliding_direction};

@@ -117,3 +117,46 @@ fn the_tool_moves_with_the_last_moving_link() {
         );
     }
 }
+
+#[test]
+fn world_spheres_hold_every_shape_wherever_the_arm_is() {
+    let puma = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/puma560.urdf");
+    let model = Model::from_urdf_file(&puma).unwrap();
+    let collider = Collider::from_urdf_file(&puma, &model, &PackagePath::default()).unwrap();
+    let mut data = model.new_data();
+    let (mut spheres, mut poses) = (Vec::new(), Vec::new());
+    for q in [
+        [0.0; 6],
+        [0.3, -0.4, -0.8, 0.2, -0.6, 1.1],
+        [2.0, 1.0, -2.5, 1.5, 1.2, -3.0],
+    ] {
+        model.forward_kinematics(&mut data, &q).unwrap();
+        collider.world_spheres(&data, &mut spheres).unwrap();
+        collider.world_poses(&data, &mut poses).unwrap();
+        for (k, (s, pose)) in collider.shapes.iter().zip(&poses).enumerate() {
+            let w = &spheres[k];
+            assert!(
+                (collider.world_pose(&data, k).unwrap().translation.vector
+                    - pose.translation.vector)
+                    .norm()
+                    < 1e-12
+            );
+            // Parry's own bounding sphere of the placed shape: same center, the radius at most ours.
+            let parry = s
+                .shape
+                .compute_bounding_sphere(&coarm_robot::parry_pose(pose));
+            let c = Vector3::new(parry.center.x, parry.center.y, parry.center.z);
+            assert!((w.center - c).norm() < 1e-12, "{} at {q:?}", s.link);
+            assert!(w.radius >= parry.radius && w.radius < parry.radius + 1e-8);
+            // A probe ball just outside the sphere never touches the shape.
+            let probe = SharedShape::ball(0.01);
+            let outside =
+                Isometry3::translation(w.center.x + w.radius + 0.0101, w.center.y, w.center.z);
+            assert!(!shapes_overlap(&s.shape, pose, &probe, &outside));
+            assert!(w.overlaps(&coarm_robot::Sphere {
+                center: outside.translation.vector,
+                radius: 0.0102
+            }));
+        }
+    }
+}

@@ -1,0 +1,249 @@
+//! The smallest singular value of a task Jacobian along a trajectory, computed only
+//! where it can lower the running minimum and then by warm-started Rayleigh quotient
+//! iteration, every result certified; the full symmetric eigensolver is the fallback.
+//!
+//! σ_min(J)² is the smallest eigenvalue λ₁ of the smaller Gram matrix G (J Jᵀ over the
+//! task rows, or Jᵀ J). Two facts do the work (Golub & Van Loan, *Matrix Computations*,
+//! 4th ed., §8.1 and §8.2.3):
+//! * G − μI has a Cholesky factor iff μ < λ₁ (Sylvester's law of inertia): one 6 × 6
+//!   factorisation tells whether a sample can be a new minimum at all;
+//! * for a unit vector v with Rayleigh quotient ρ = vᵀGv, λ₁ ≤ ρ, and some eigenvalue lies
+//!   within ‖Gv − ρv‖ of ρ; a Cholesky factor of G − (ρ − ‖Gv − ρv‖ − η)I proves that it
+//!   is λ₁ (to η, a few units of rounding of trace G).
+
+use crate::check::Peak;
+use nalgebra::{Matrix6, Matrix6xX, Vector6};
+
+/// Relative plateau of the running minimum: a value must be below the minimum by more
+/// than this to replace it (as [`Peak::keep_max`] does for maxima), so that rounding
+/// noise along a plateau keeps the first time.
+pub const PLATEAU: f64 = 1e-9;
+
+/// Rayleigh quotient iterations tried before falling back to the eigensolver.
+const MAX_ITERATIONS: usize = 8;
+
+/// The masked Gram matrix of J packed in a 6 × 6 matrix (the padding's diagonal above
+/// every eigenvalue of the block, so it never holds the minimum), and the block's size.
+fn gram(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
+    let mut rows = [0; 6];
+    let mut k = 0;
+    for r in (0..6).filter(|&r| mask[r]) {
+        rows[k] = r;
+        k += 1;
+    }
+    let n = jac.ncols();
+    let size = k.min(n);
+    let mut g = Matrix6::zeros();
+    for i in 0..size {
+        for j in 0..=i {
+            let x = if k <= n {
+                jac.row(rows[i]).dot(&jac.row(rows[j]))
+            } else {
+                rows[..k].iter().map(|&r| jac[(r, i)] * jac[(r, j)]).sum()
+            };
+            g[(i, j)] = x;
+            g[(j, i)] = x;
+        }
+    }
+    let top = g.trace() + 1.0;
+    for i in size..6 {
+        g[(i, i)] = top;
+    }
+    (g, size)
+}
+
+/// Whether G − μI is positive definite (has a Cholesky factor).
+fn above(g: &Matrix6<f64>, mu: f64) -> bool {
+    (g - Matrix6::identity() * mu).cholesky().is_some()
+}
+
+/// A few units of rounding of a factorisation of G: the margin of the certificates.
+fn rounding(g: &Matrix6<f64>) -> f64 {
+    64.0 * f64::EPSILON * g.trace().abs()
+}
+
+/// λ₁ of G by the symmetric eigensolver, with its eigenvector.
+fn eigen_smallest(g: &Matrix6<f64>) -> (f64, Vector6<f64>) {
+    let eigen = g.symmetric_eigen();
+    let k = eigen.eigenvalues.imin();
+    (
+        eigen.eigenvalues[k],
+        eigen.eigenvectors.column(k).into_owned(),
+    )
+}
+
+/// λ₁ of G by Rayleigh quotient iteration from `v`, when it converges and is certified
+/// to be the smallest eigenvalue; the converged vector is left in `v`.
+fn rayleigh_smallest(g: &Matrix6<f64>, v: &mut Vector6<f64>) -> Option<f64> {
+    let norm = v.norm();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return None;
+    }
+    *v /= norm;
+    let eta = rounding(g);
+    let mut rho = v.dot(&(g * *v));
+    for _ in 0..MAX_ITERATIONS {
+        let residual = (g * *v - *v * rho).norm();
+        if residual <= eta {
+            return above(g, rho - residual - eta).then_some(rho);
+        }
+        // (G − ρI) y = v; an exactly singular shift means ρ is an eigenvalue already.
+        let Some(y) = (g - Matrix6::identity() * rho).lu().solve(v) else {
+            return above(g, rho - residual - eta).then_some(rho);
+        };
+        let ny = y.norm();
+        if !(ny > 0.0 && ny.is_finite()) {
+            return above(g, rho - residual - eta).then_some(rho);
+        }
+        *v = y / ny;
+        rho = v.dot(&(g * *v));
+    }
+    let residual = (g * *v - *v * rho).norm();
+    (residual <= 1e3 * eta && above(g, rho - residual - eta)).then_some(rho)
+}
+
+/// The smallest eigenvalue of G: Rayleigh quotient iteration from `warm` (updated), or
+/// the eigensolver when that does not certify.
+fn smallest_eigenvalue(g: &Matrix6<f64>, warm: &mut Vector6<f64>) -> f64 {
+    if let Some(rho) = rayleigh_smallest(g, warm) {
+        return rho;
+    }
+    let (lambda, v) = eigen_smallest(g);
+    *warm = v;
+    lambda
+}
+
+/// The running minimum of σ_min(J) of one arm, with its time.
+#[derive(Debug, Clone)]
+pub struct SingularityWatch {
+    /// The minimum so far (∞ and no time before the first sample).
+    pub min: Peak,
+    /// The eigenvector of the last computed λ₁: the next iteration's start.
+    warm: Vector6<f64>,
+}
+
+impl Default for SingularityWatch {
+    fn default() -> Self {
+        SingularityWatch {
+            min: Peak {
+                value: f64::INFINITY,
+                t: f64::NAN,
+            },
+            warm: Vector6::zeros(),
+        }
+    }
+}
+
+impl SingularityWatch {
+    /// Adds the task Jacobian (rows `mask`) at time `t`. The minimum moves only when
+    /// σ_min is below it by more than [`PLATEAU`] (relative), as if σ_min had been computed
+    /// at every sample; it is computed only where one Cholesky factorisation cannot
+    /// rule that out. Returns whether the minimum moved.
+    pub fn add(&mut self, jac: &Matrix6xX<f64>, mask: &[bool; 6], t: f64) -> bool {
+        let (g, _) = gram(jac, mask);
+        let bar = self.min.value * (1.0 - PLATEAU);
+        // σ ≥ bar for sure when G − bar²·I (raised by the rounding) is positive definite.
+        if bar.is_finite() && above(&g, bar * bar + rounding(&g)) {
+            return false;
+        }
+        let sigma = smallest_eigenvalue(&g, &mut self.warm).max(0.0).sqrt();
+        let lower = !(self.min.value.is_finite()) || sigma < bar;
+        if lower {
+            self.min = Peak { value: sigma, t };
+        }
+        lower
+    }
+}
+
+/// σ_min of J on the task rows `mask` by the eigensolver alone, at one sample.
+pub(crate) fn smallest_singular_value(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {
+    let (g, _) = gram(jac, mask);
+    eigen_smallest(&g).0.max(0.0).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, Rotation3};
+
+    /// A 6 × n J = U Σ Vᵀ with the given singular values.
+    fn with_singular_values(sigma: &[f64], seed: f64) -> Matrix6xX<f64> {
+        let n = sigma.len();
+        let r1 = Rotation3::from_euler_angles(0.3 + seed, -1.1, 0.7).into_inner();
+        let r2 = Rotation3::from_euler_angles(-0.4, 0.9 * seed, 2.1).into_inner();
+        let mut u = DMatrix::zeros(6, 6);
+        u.view_mut((0, 0), (3, 3)).copy_from(&r1);
+        u.view_mut((3, 3), (3, 3)).copy_from(&r2);
+        let v = DMatrix::from_fn(n, n, |i, j| {
+            let r = Rotation3::from_euler_angles(seed, 0.5, -seed).into_inner();
+            if i < 3 && j < 3 && n >= 3 {
+                r[(i, j)]
+            } else if i == j {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let mut s = DMatrix::zeros(6, n);
+        for (i, x) in sigma.iter().enumerate() {
+            s[(i, i)] = *x;
+        }
+        let m = u * s * v.transpose();
+        Matrix6xX::from_fn(n, |i, j| m[(i, j)])
+    }
+
+    /// σ_min by a full SVD of the masked rows: an independent computation.
+    fn svd_min(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {
+        let rows: Vec<usize> = (0..6).filter(|&r| mask[r]).collect();
+        let a = DMatrix::from_fn(rows.len(), jac.ncols(), |i, j| jac[(rows[i], j)]);
+        a.svd(false, false).singular_values.min()
+    }
+
+    #[test]
+    fn rayleigh_iteration_finds_the_smallest_singular_value_from_any_start() {
+        let cases: [(&[f64], [bool; 6]); 4] = [
+            (&[3.0, 2.0, 0.25, 1.5, 0.9, 1.1], [true; 6]),
+            (&[3.0, 0.07, 1.0, 2.0], [true; 6]),
+            (&[1.0, 1.0, 1.0, 1.0, 1.0, 1e-4], [true; 6]),
+            (
+                &[2.0, 0.3, 1.0, 0.8],
+                [true, true, true, false, false, true],
+            ),
+        ];
+        for (k, (sigma, mask)) in cases.iter().enumerate() {
+            let j = with_singular_values(sigma, 0.1 * k as f64);
+            let expected = svd_min(&j, mask);
+            let (g, _) = gram(&j, mask);
+            // Starts: the worst (the largest eigenvalue's vector), a basis vector, zero.
+            let top = g.symmetric_eigen();
+            let starts = [
+                top.eigenvectors.column(top.eigenvalues.imax()).into_owned(),
+                Vector6::x(),
+                Vector6::zeros(),
+            ];
+            for start in starts {
+                let mut warm = start;
+                let lambda = smallest_eigenvalue(&g, &mut warm);
+                let s = lambda.max(0.0).sqrt();
+                assert!(
+                    (s - expected).abs() <= 1e-12 * (1.0 + expected),
+                    "case {k}: {s} vs SVD {expected}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_watch_keeps_the_minimum_and_its_first_time() {
+        // σ_min goes down to 0.2 at t = 3, stays there, and rises again.
+        let path = [0.5, 0.4, 0.3, 0.2, 0.2, 0.2, 0.35, 0.6];
+        let mut watch = SingularityWatch::default();
+        for (t, s) in path.iter().enumerate() {
+            let j = with_singular_values(&[2.0, 1.5, *s, 1.0, 0.9, 1.2], 0.3);
+            let moved = watch.add(&j, &[true; 6], t as f64);
+            assert_eq!(moved, t <= 3, "t = {t}");
+        }
+        assert!((watch.min.value - 0.2).abs() < 1e-12);
+        assert_eq!(watch.min.t, 3.0);
+    }
+}

@@ -1,0 +1,188 @@
+//! `check`'s smallest singular values and collisions against computations that do not
+//! share its shortcuts: σ_min by a full SVD of the task Jacobian at every sample (and by
+//! the run's own eigensolver), collisions by testing every pair of shapes with parry at
+//! every sample. Same minima at the same times, same contacts, on every shipped scene,
+//! a variant with collisions, and the benchmark's rings of PUMA 560s.
+
+#[path = "../benches/ring/mod.rs"]
+mod ring;
+
+use coarm_carry::check::{Peak, check};
+use coarm_carry::singular::PLATEAU;
+use coarm_carry::xi::shares;
+use coarm_carry::{Rig, Run};
+use coarm_robot::nalgebra::{DMatrix, Matrix6xX};
+use coarm_robot::parry3d_f64::shape::SharedShape;
+use coarm_robot::{Collider, PackagePath, rigid_with, shapes_overlap};
+use coarm_scene::Scene;
+use std::path::Path;
+
+fn scenes() -> Vec<(String, Scene)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let mut out = Vec::new();
+    for name in [
+        "wang1997_board",
+        "puma_pair_heavy_box",
+        "board_tilt_and_turn",
+    ] {
+        let path = dir.join(format!("{name}.toml"));
+        out.push((name.to_string(), Scene::load(&path).unwrap()));
+    }
+    // The PUMA pair with its grasps lowered: the PUMA 560's forearm goes through the box.
+    let path = dir.join("puma_pair_heavy_box.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace(
+            "grasp.L = [-0.15, 0.0, 0.25]",
+            "grasp.L = [-0.15, 0.0, 0.1]",
+        )
+        .replace("grasp.L = [0.15, 0.0, 0.25]", "grasp.L = [0.15, 0.0, 0.1]");
+    out.push((
+        "forearm through the box".into(),
+        Scene::from_toml(&text, &path).unwrap(),
+    ));
+    for arms in [2, 8] {
+        out.push((format!("ring of {arms}"), ring::ring(arms)));
+    }
+    out
+}
+
+/// σ_min of the task rows by a full SVD.
+fn svd_min(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {
+    let rows: Vec<usize> = (0..6).filter(|&r| mask[r]).collect();
+    let a = DMatrix::from_fn(rows.len(), jac.ncols(), |i, j| jac[(rows[i], j)]);
+    a.svd(false, false).singular_values.min()
+}
+
+/// The first of the lowest values, a value replacing the minimum only when lower by more
+/// than the plateau (the rule `check` documents).
+fn keep_min(min: &mut Peak, value: f64, t: f64) {
+    if !min.value.is_finite() || value < min.value * (1.0 - PLATEAU) {
+        *min = Peak { value, t };
+    }
+}
+
+/// (a, b, first, samples) of every contact, in the order first seen, by every pair.
+fn brute_force_contacts(
+    scene: &Scene,
+    rigs: &[Rig],
+    xi: &[f64],
+    dt: f64,
+) -> Vec<(String, String, f64, usize)> {
+    let colliders: Vec<Collider> = rigs
+        .iter()
+        .zip(&scene.arms)
+        .map(|(r, a)| {
+            let urdf = &a.robot.as_ref().unwrap().urdf;
+            Collider::from_urdf_file(urdf, &r.model, &PackagePath::default()).unwrap()
+        })
+        .collect();
+    let holding: Vec<Vec<String>> = rigs.iter().map(|r| rigid_with(&r.model, r.tool)).collect();
+    let object = scene
+        .object_box
+        .map(|b| SharedShape::cuboid(b.x / 2.0, b.y / 2.0, b.z / 2.0));
+    let mut data: Vec<_> = rigs.iter().map(|r| r.model.new_data()).collect();
+    let mut found: Vec<(String, String, f64, usize)> = Vec::new();
+    let mut seen =
+        |a: String, b: String, t: f64| match found.iter_mut().find(|c| c.0 == a && c.1 == b) {
+            Some(c) => c.3 += 1,
+            None => found.push((a, b, t, 1)),
+        };
+    let mut run = Run::new(scene, rigs, xi, dt).unwrap();
+    while let Some(s) = run.next_sample().unwrap() {
+        let mut poses = Vec::new();
+        for (i, rig) in rigs.iter().enumerate() {
+            rig.model
+                .forward_kinematics(&mut data[i], s.arms[i].q.as_slice())
+                .unwrap();
+            let mut p = Vec::new();
+            colliders[i].world_poses(&data[i], &mut p).unwrap();
+            poses.push(p);
+        }
+        let name = |i: usize, k: usize| format!("{}/{}", rigs[i].name, colliders[i].shapes[k].link);
+        for i in 0..rigs.len() {
+            for (si, a) in colliders[i].shapes.iter().enumerate() {
+                for j in i + 1..rigs.len() {
+                    for (sj, b) in colliders[j].shapes.iter().enumerate() {
+                        if shapes_overlap(&a.shape, &poses[i][si], &b.shape, &poses[j][sj]) {
+                            seen(name(i, si), name(j, sj), s.object.t);
+                        }
+                    }
+                }
+                if let Some(o) = &object
+                    && !holding[i].contains(&a.link)
+                    && shapes_overlap(&a.shape, &poses[i][si], o, &s.object.pose())
+                {
+                    seen(name(i, si), "object".into(), s.object.t);
+                }
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn check_reports_the_minima_and_contacts_of_the_exhaustive_computation() {
+    let mut contacts_seen = 0;
+    for (name, scene) in scenes() {
+        let rigs = coarm_carry::rigs(&scene).unwrap();
+        let xi = shares(&scene, &rigs).unwrap().xi;
+        let dt = scene.dt.max(0.02);
+        let report = check(&scene, &rigs, &xi, dt, &PackagePath::default(), |_, _| {}).unwrap();
+
+        // σ_min at every sample, by SVD and by the run's eigensolver.
+        let mut by_svd = vec![
+            Peak {
+                value: f64::INFINITY,
+                t: f64::NAN
+            };
+            rigs.len()
+        ];
+        let mut by_eigen = by_svd.clone();
+        let mut data: Vec<_> = rigs.iter().map(|r| r.model.new_data()).collect();
+        let mut jac: Vec<_> = rigs.iter().map(|r| Matrix6xX::zeros(r.dof())).collect();
+        let mut run = Run::new(&scene, &rigs, &xi, dt)
+            .unwrap()
+            .track_singularity(true);
+        while let Some(s) = run.next_sample().unwrap() {
+            for (i, rig) in rigs.iter().enumerate() {
+                let q = s.arms[i].q.as_slice();
+                rig.model
+                    .frame_jacobian(&mut data[i], q, rig.tool, &mut jac[i])
+                    .unwrap();
+                keep_min(&mut by_svd[i], svd_min(&jac[i], &rig.ik.mask), s.object.t);
+                keep_min(&mut by_eigen[i], s.arms[i].sigma_min.unwrap(), s.object.t);
+            }
+        }
+        for (i, arm) in report.arms.iter().enumerate() {
+            for (what, oracle) in [("SVD", by_svd[i]), ("eigensolver", by_eigen[i])] {
+                let (got, want) = (arm.sigma_min, oracle);
+                assert!(
+                    (got.value - want.value).abs() <= 1e-10 * want.value.max(1e-6),
+                    "{name} {}: σ_min {} vs {what} {}",
+                    arm.name,
+                    got.value,
+                    want.value
+                );
+                assert_eq!(
+                    got.t, want.t,
+                    "{name} {}: time of σ_min vs {what}",
+                    arm.name
+                );
+            }
+        }
+
+        let want = brute_force_contacts(&scene, &rigs, &xi, dt);
+        let got: Vec<_> = report
+            .collisions
+            .iter()
+            .map(|c| (c.a.clone(), c.b.clone(), c.first, c.samples))
+            .collect();
+        assert_eq!(got, want, "{name}: contacts");
+        contacts_seen += got.len();
+    }
+    assert!(
+        contacts_seen > 0,
+        "some scene collides, so the comparison tests contacts"
+    );
+}
