@@ -74,3 +74,110 @@ fn shards_merged_are_the_whole_run_and_a_bad_spec_exits_2() {
     );
     assert!(!std::path::Path::new(&bad).exists());
 }
+
+/// `coarm limits --json` of a scene file: its scene-ξ heaviest mass and fastest duration.
+fn limits_of(scene: &std::path::Path) -> (Option<f64>, Option<f64>) {
+    let o = coarm(&["limits", scene.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    (
+        v["scene_xi"]["payload"]["mass"].as_f64(),
+        v["scene_xi"]["uniform"]["duration"].as_f64(),
+    )
+}
+
+#[test]
+fn limits_columns_are_those_of_coarm_limits_on_each_varied_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = variant(
+        dir.path(),
+        "puma_pair_heavy_box",
+        &[("dt = 0.01", "dt = 0.05")],
+    );
+    let out = dir.path().join("limits.jsonl");
+    let sweep = |vary: &str| {
+        let o = coarm(&[
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            vary,
+            "-o",
+            out.to_str().unwrap(),
+            "--limits",
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+            .collect::<Vec<_>>()
+    };
+    // A feasible row, an infeasible one (its heaviest payload below its mass) and an
+    // invalid one.
+    let rows = sweep("object.mass=10,60,-1");
+    assert_eq!(rows.len(), 3);
+    for (row, (mass, verdict)) in rows
+        .iter()
+        .zip([("10.0", "feasible"), ("60.0", "infeasible")])
+    {
+        assert_eq!(row["verdict"], verdict, "{row}");
+        let varied = dir.path().join(format!("mass_{mass}"));
+        std::fs::create_dir_all(&varied).unwrap();
+        let edited = variant(
+            &varied,
+            "puma_pair_heavy_box",
+            &[
+                ("dt = 0.01", "dt = 0.05"),
+                ("mass = 30.0", &format!("mass = {mass}")),
+            ],
+        );
+        let (payload, duration) = limits_of(&edited);
+        let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * b.abs(),
+            (a, b) => a == b,
+        };
+        let (got_payload, got_duration) = (row["payload_kg"].as_f64(), row["duration_s"].as_f64());
+        assert!(
+            payload.is_some() && duration.is_some(),
+            "{mass} kg has both limits"
+        );
+        assert!(close(got_payload, payload), "{row} vs limits {payload:?}");
+        assert!(
+            close(got_duration, duration),
+            "{row} vs limits {duration:?}"
+        );
+    }
+    let heaviest = rows[1]["payload_kg"].as_f64().unwrap();
+    assert!(heaviest > 10.0 && heaviest < 60.0, "{heaviest}");
+    assert_eq!(rows[2]["verdict"], "invalid");
+    assert!(rows[2]["payload_kg"].is_null() && rows[2]["duration_s"].is_null());
+    // An arm moved out of reach: unreachable, and no limits either.
+    let rows = sweep("arm.puma560.base.xyz[0]=-3");
+    assert_eq!(rows[0]["verdict"], "unreachable", "{}", rows[0]);
+    assert!(rows[0]["payload_kg"].is_null() && rows[0]["duration_s"].is_null());
+    // Without --limits the columns are not there.
+    let o = coarm(&[
+        "sweep",
+        scene.to_str().unwrap(),
+        "--vary",
+        "object.mass=10",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(
+        !std::fs::read_to_string(&out)
+            .unwrap()
+            .contains("payload_kg")
+    );
+}

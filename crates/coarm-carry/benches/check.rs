@@ -41,7 +41,9 @@ fn compare(c: &mut Criterion, group: &str, scene: &Scene, dt: f64, per_sample: u
     let mut g = c.benchmark_group(group);
     g.sample_size(10);
     g.throughput(Throughput::Elements(samples * per_sample));
-    g.bench_function("run", |b| b.iter(|| black_box(run_all(scene, &rigs, &xi, dt))));
+    g.bench_function("run", |b| {
+        b.iter(|| black_box(run_all(scene, &rigs, &xi, dt)))
+    });
     g.bench_function("check", |b| {
         b.iter(|| black_box(check_all(scene, &rigs, &xi, dt)))
     });

@@ -33,6 +33,14 @@ fn gram(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
     }
     let n = jac.ncols();
     let size = k.min(n);
+    if k == 6 && n >= 6 {
+        // Every row: J Jᵀ as a sum of the columns' outer products (no allocation).
+        let mut g = Matrix6::zeros();
+        for c in jac.column_iter() {
+            g.ger(1.0, &c, &c, 1.0);
+        }
+        return (g, 6);
+    }
     let mut g = Matrix6::zeros();
     for i in 0..size {
         for j in 0..=i {

@@ -27,6 +27,11 @@ impl Line {
 #[derive(Debug, Clone, Default)]
 pub struct Envelope {
     lines: Vec<Line>,
+    /// The envelope of the last pruning at 0, at its breakpoints inside (0, 1) and at 1,
+    /// as (ξ, u): a new line at or below it at all of them is below it on all of [0, 1]
+    /// (the envelope minus a line is convex and piecewise linear, with its kinks there),
+    /// so it is never on top and is not kept.
+    corners: Vec<(f64, f64)>,
 }
 
 /// Lines gathered before a pruning pass.
@@ -34,6 +39,9 @@ const PRUNE_AT: usize = 256;
 
 impl Envelope {
     fn push(&mut self, line: Line) {
+        if !self.corners.is_empty() && self.corners.iter().all(|&(x, u)| line.at(x) <= u) {
+            return;
+        }
         self.lines.push(line);
         if self.lines.len() >= PRUNE_AT {
             self.prune();
@@ -82,6 +90,20 @@ impl Envelope {
                 to >= 0.0 && from <= 1.0
             })
             .map(|k| hull[k])
+            .collect();
+        let inside = kept
+            .windows(2)
+            .map(|w| cross(&w[0], &w[1]))
+            .filter(|x| *x > 0.0 && *x < 1.0);
+        let top = |x: f64| {
+            kept.iter()
+                .map(|l| l.at(x))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        self.corners = std::iter::once(0.0)
+            .chain(inside)
+            .chain(std::iter::once(1.0))
+            .map(|x| (x, top(x)))
             .collect();
         *lines = kept;
     }

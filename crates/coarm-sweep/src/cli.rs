@@ -40,7 +40,8 @@ pub struct Args {
     /// Draw a Latin hypercube instead of independent samples.
     #[arg(long)]
     pub latin: bool,
-    /// Also the heaviest payload and the fastest duration of each row (needs coarm-limits).
+    /// Also each row's heaviest payload (kg) and fastest uniform duration (s) with its
+    /// shares, as `coarm limits` gives them: columns `payload_kg` and `duration_s`.
     #[arg(long)]
     pub limits: bool,
     /// Keep the rows already in OUT and evaluate the rest.
@@ -97,9 +98,6 @@ pub fn run(args: Args) -> Result<ExitCode, SweepError> {
             found: "neither".into(),
         });
     };
-    if args.limits {
-        return Err(SweepError::LimitsUnavailable);
-    }
     if let Some(dt) = args.dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
         return Err(SweepError::Option {
             option: "--dt",
@@ -130,11 +128,12 @@ pub fn run(args: Args) -> Result<ExitCode, SweepError> {
     let plan = Plan::new(&args.vary, args.samples, args.seed, sampling)?;
     crate::output::Format::of(output)?;
     let text = std::fs::read_to_string(scene).map_err(SweepError::io(scene))?;
-    let evaluator =
-        Evaluator::new(scene, &text, &plan, args.dt).map_err(|message| SweepError::Scene {
+    let evaluator = Evaluator::new(scene, &text, &plan, args.dt)
+        .map_err(|message| SweepError::Scene {
             path: scene.clone(),
             message,
-        })?;
+        })?
+        .with_limits(args.limits);
     for missing in evaluator.missing_keys() {
         eprintln!("warning: {missing}; every row is invalid");
     }

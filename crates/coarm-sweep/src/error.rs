@@ -27,11 +27,6 @@ pub enum SweepError {
         /// What it holds.
         found: String,
     },
-    /// `--limits` needs the coarm-limits crate, which this build does not have.
-    #[error(
-        "--limits: not available in this build (the heaviest payload and fastest duration come from coarm-limits, which it does not include)"
-    )]
-    LimitsUnavailable,
     /// The scene file cannot be read or is not TOML.
     #[error("{path}: {message}")]
     Scene {

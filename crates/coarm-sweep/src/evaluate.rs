@@ -1,10 +1,12 @@
 //! One row: the scene edited at the varied keys, validated, and checked as `coarm check`
-//! does (robots → ξ shares → check report → verdict).
+//! does (robots → ξ shares → check report → verdict); with `--limits`, also the heaviest
+//! payload and fastest uniform duration `coarm limits` gives for the row's shares.
 
 use crate::key::Target;
 use crate::plan::Plan;
 use crate::spec::Setting;
 use coarm_carry::check::{Report, check};
+use coarm_carry::limits::Sampled;
 use coarm_carry::xi::{Shares, shares};
 use coarm_carry::{CarryError, Rig};
 use coarm_scene::{Arm, Scene};
@@ -80,6 +82,40 @@ pub struct Outcome {
     pub xi: Vec<f64>,
     /// Why the row is not feasible (one line; empty when it is).
     pub message: String,
+    /// With `--limits`: what the row's arms can do with its shares.
+    pub limits: RowLimits,
+}
+
+/// The heaviest object and the fastest uniform duration of a row's carry with its shares
+/// ξ (`coarm limits`' `scene_xi` results); `None` when the row has no check report, or
+/// when no such limit exists (a limit broken whatever the mass or speed, or nothing that
+/// grows with them), or when `--limits` is not asked for.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RowLimits {
+    /// The heaviest object of the same shape (kg).
+    pub payload: Option<f64>,
+    /// The shortest duration of the same path, uniformly retimed (s).
+    pub duration: Option<f64>,
+}
+
+impl RowLimits {
+    /// Both limits of the carry with shares `xi`, sampled every `dt`.
+    fn of(scene: &Scene, rigs: &[Rig], xi: &[f64], dt: f64) -> RowLimits {
+        let Ok(sampled) = Sampled::gather(scene, rigs, xi, dt) else {
+            return RowLimits::default();
+        };
+        let payload = sampled
+            .heaviest_fixed()
+            .ok()
+            .filter(|r| r.limited_by.is_some())
+            .map(|r| r.factor * scene.object.mass());
+        let duration = sampled
+            .fastest_fixed()
+            .ok()
+            .filter(|r| r.limited_by.is_some())
+            .map(|r| r.kappa_min * sampled.duration());
+        RowLimits { payload, duration }
+    }
 }
 
 impl Outcome {
@@ -90,6 +126,7 @@ impl Outcome {
             peak: None,
             xi,
             message: one_line(message),
+            limits: RowLimits::default(),
         }
     }
 }
@@ -119,6 +156,8 @@ pub struct Evaluator {
     /// Where `package://` collision meshes are found (the environment's search path),
     /// shared by every row so each package is looked for once.
     packages: coarm_robot::PackagePath,
+    /// Also each row's heaviest payload and fastest duration.
+    limits: bool,
 }
 
 impl Evaluator {
@@ -147,7 +186,20 @@ impl Evaluator {
             cache,
             dt,
             packages: coarm_robot::PackagePath::with_environment(&[]),
+            limits: false,
         })
+    }
+
+    /// Also gives each row with a check report its heaviest payload and fastest uniform
+    /// duration ([`RowLimits`]).
+    pub fn with_limits(mut self, on: bool) -> Self {
+        self.limits = on;
+        self
+    }
+
+    /// Whether rows get their limits.
+    pub fn limits(&self) -> bool {
+        self.limits
     }
 
     /// Why a key is not in the scene, for each key that is not (every row of such a
@@ -221,11 +273,17 @@ impl Evaluator {
         } else {
             Verdict::Infeasible
         };
+        let limits = if self.limits && verdict != Verdict::Unreachable {
+            RowLimits::of(&scene, &rigs, &xi, dt)
+        } else {
+            RowLimits::default()
+        };
         Outcome {
             verdict,
             peak: peak_use(&report),
             xi,
             message: one_line(&violations.join("\n")),
+            limits,
         }
     }
 

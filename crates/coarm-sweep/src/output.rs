@@ -3,7 +3,7 @@
 //! is the same bytes on every machine.
 
 use crate::error::SweepError;
-use crate::evaluate::{Outcome, PeakUse, Verdict};
+use crate::evaluate::{Outcome, PeakUse, RowLimits, Verdict};
 use crate::spec::Setting;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -18,6 +18,10 @@ const RESULT_COLUMNS: [&str; 7] = [
     "xi_used",
     "message",
 ];
+
+/// The columns `--limits` adds at the end: the row's heaviest payload (kg) and fastest
+/// uniform duration (s), empty (null) when it has none.
+const LIMIT_COLUMNS: [&str; 2] = ["payload_kg", "duration_s"];
 
 /// The format of a file of rows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,41 +60,50 @@ impl Format {
         }
     }
 
-    /// The first line of a file of rows with these keys (CSV only), with its newline.
-    pub fn header(self, keys: &[String]) -> Option<String> {
+    /// The first line of a file of rows with these keys (CSV only), with its newline;
+    /// `limits`: with the [`LIMIT_COLUMNS`].
+    pub fn header(self, keys: &[String], limits: bool) -> Option<String> {
         (self == Format::Csv).then(|| {
             let columns = std::iter::once("row")
                 .chain(keys.iter().map(String::as_str))
-                .chain(RESULT_COLUMNS);
+                .chain(RESULT_COLUMNS)
+                .chain(LIMIT_COLUMNS.into_iter().filter(|_| limits));
             csv_line(columns)
         })
     }
 
-    /// One row as a line, with its newline.
+    /// One row as a line, with its newline; `limits`: with the [`LIMIT_COLUMNS`].
     pub fn encode(
         self,
         index: u64,
         keys: &[String],
         values: &[Setting],
         outcome: &Outcome,
+        limits: bool,
     ) -> String {
         let peak = outcome.peak.as_ref();
+        let RowLimits { payload, duration } = outcome.limits;
         match self {
             Format::Csv => {
                 let xi: Vec<String> = outcome.xi.iter().map(f64::to_string).collect();
+                let number = |x: Option<f64>| x.map_or(String::new(), |x| x.to_string());
                 let fields = [index.to_string()]
                     .into_iter()
                     .chain(values.iter().map(ToString::to_string))
                     .chain([
                         outcome.verdict.to_string(),
-                        peak.map_or(String::new(), |p| p.utilisation.to_string()),
+                        number(peak.map(|p| p.utilisation)),
                         peak.map_or(String::new(), |p| p.arm.clone()),
                         peak.map_or(String::new(), |p| p.joint.clone()),
-                        peak.filter(|p| p.t.is_finite())
-                            .map_or(String::new(), |p| p.t.to_string()),
+                        number(peak.map(|p| p.t).filter(|t| t.is_finite())),
                         xi.join(";"),
                         outcome.message.clone(),
-                    ]);
+                    ])
+                    .chain(
+                        [number(payload), number(duration)]
+                            .into_iter()
+                            .filter(|_| limits),
+                    );
                 csv_line(fields)
             }
             Format::Jsonl => {
@@ -109,13 +122,18 @@ impl Format {
                 field("peak_t", json!(peak.map(|p| p.t).filter(|t| t.is_finite())));
                 field("xi_used", json!(outcome.xi));
                 field("message", json!(outcome.message));
+                if limits {
+                    field(LIMIT_COLUMNS[0], json!(payload));
+                    field(LIMIT_COLUMNS[1], json!(duration));
+                }
                 line + "}\n"
             }
         }
     }
 
-    /// Reads one line (without its newline) of a file of rows with these keys.
-    pub fn decode(self, line: &str, keys: &[String]) -> Result<Record, String> {
+    /// Reads one line (without its newline) of a file of rows with these keys (and the
+    /// [`LIMIT_COLUMNS`] when `limits`).
+    pub fn decode(self, line: &str, keys: &[String], limits: bool) -> Result<Record, String> {
         match self {
             Format::Csv => {
                 let mut reader = csv::ReaderBuilder::new()
@@ -127,10 +145,11 @@ impl Format {
                     .ok_or("an empty line")?
                     .map_err(|e| e.to_string())?;
                 let n = keys.len();
-                if record.len() != n + 1 + RESULT_COLUMNS.len() {
+                let expected =
+                    n + 1 + RESULT_COLUMNS.len() + if limits { LIMIT_COLUMNS.len() } else { 0 };
+                if record.len() != expected {
                     return Err(format!(
-                        "expected {} fields, found {}",
-                        n + 1 + RESULT_COLUMNS.len(),
+                        "expected {expected} fields, found {}",
                         record.len()
                     ));
                 }
@@ -166,12 +185,28 @@ impl Format {
                         }),
                         xi,
                         message: field(6).to_string(),
+                        limits: if limits {
+                            RowLimits {
+                                payload: number(7)?,
+                                duration: number(8)?,
+                            }
+                        } else {
+                            RowLimits::default()
+                        },
                     },
                 })
             }
             Format::Jsonl => {
                 let v: Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
                 let text = |name: &str| v[name].as_str().map(str::to_string);
+                if v.get(LIMIT_COLUMNS[0]).is_some() != limits {
+                    return Err(format!(
+                        "{} {}: the row was written {} --limits",
+                        if limits { "no" } else { "a" },
+                        LIMIT_COLUMNS[0],
+                        if limits { "without" } else { "with" }
+                    ));
+                }
                 let values = keys
                     .iter()
                     .map(|k| {
@@ -198,6 +233,10 @@ impl Format {
                             .map(|x| x.as_f64().ok_or("a ξ that is not a number"))
                             .collect::<Result<_, _>>()?,
                         message: text("message").unwrap_or_default(),
+                        limits: RowLimits {
+                            payload: v[LIMIT_COLUMNS[0]].as_f64(),
+                            duration: v[LIMIT_COLUMNS[1]].as_f64(),
+                        },
                     },
                 })
             }
@@ -257,6 +296,7 @@ mod tests {
             }),
             xi: vec![0.3, 0.7],
             message: "puma560 joint_5: |τ| = 25, \"over\"".into(),
+            limits: RowLimits::default(),
         }
     }
 
@@ -264,21 +304,44 @@ mod tests {
     fn rows_read_back_as_written() {
         let keys = vec!["object.mass".to_string(), "xi".to_string()];
         let values = [Setting::Number(12.5), Setting::Numbers(vec![0.3, 0.7])];
+        let with_limits = Outcome {
+            limits: RowLimits {
+                payload: Some(41.25),
+                duration: None,
+            },
+            ..outcome()
+        };
         for format in [Format::Csv, Format::Jsonl] {
-            let line = format.encode(7, &keys, &values, &outcome());
-            assert!(
-                line.ends_with('\n') && line.matches('\n').count() == 1,
-                "{line}"
-            );
-            let record = format.decode(line.trim_end_matches('\n'), &keys).unwrap();
-            assert_eq!(record.index, 7);
-            assert_eq!(record.values, ["12.5", "[0.3, 0.7]"]);
-            assert_eq!(record.outcome, outcome());
-            assert_eq!(format.index(line.trim_end()), Some(7));
+            for (limits, outcome) in [(false, outcome()), (true, with_limits.clone())] {
+                let line = format.encode(7, &keys, &values, &outcome, limits);
+                assert!(
+                    line.ends_with('\n') && line.matches('\n').count() == 1,
+                    "{line}"
+                );
+                let text = line.trim_end_matches('\n');
+                let record = format.decode(text, &keys, limits).unwrap();
+                assert_eq!(record.index, 7);
+                assert_eq!(record.values, ["12.5", "[0.3, 0.7]"]);
+                assert_eq!(record.outcome, outcome);
+                assert_eq!(format.index(line.trim_end()), Some(7));
+                // A line of the other layout is refused.
+                assert!(format.decode(text, &keys, !limits).is_err(), "{line}");
+            }
         }
         assert_eq!(
-            Format::Csv.header(&keys).unwrap(),
+            Format::Csv.header(&keys, false).unwrap(),
             "row,object.mass,xi,verdict,peak_utilisation,peak_arm,peak_joint,peak_t,xi_used,message\n"
+        );
+        assert_eq!(
+            Format::Csv.header(&keys, true).unwrap(),
+            "row,object.mass,xi,verdict,peak_utilisation,peak_arm,peak_joint,peak_t,xi_used,message,payload_kg,duration_s\n"
+        );
+        let csv = Format::Csv.encode(7, &keys, &values, &with_limits, true);
+        assert!(csv.ends_with(",41.25,\n"), "{csv}");
+        let jsonl = Format::Jsonl.encode(7, &keys, &values, &with_limits, true);
+        assert!(
+            jsonl.ends_with(",\"payload_kg\":41.25,\"duration_s\":null}\n"),
+            "{jsonl}"
         );
     }
 

@@ -72,7 +72,7 @@ pub fn run(job: Job<'_>, cancel: &AtomicBool) -> Result<Done, SweepError> {
         reopen(&job, format, &keys, &mut summary)?
     } else {
         let mut file = File::create(job.output).map_err(SweepError::io(job.output))?;
-        if let Some(header) = format.header(&keys) {
+        if let Some(header) = format.header(&keys, job.evaluator.limits()) {
             file.write_all(header.as_bytes())
                 .map_err(SweepError::io(job.output))?;
         }
@@ -120,7 +120,7 @@ pub fn run(job: Job<'_>, cancel: &AtomicBool) -> Result<Done, SweepError> {
             pending.insert(p, (values, outcome));
             while let Some((values, outcome)) = pending.remove(&next) {
                 let index = job.shard.row(next);
-                let line = format.encode(index, &keys, &values, &outcome);
+                let line = format.encode(index, &keys, &values, &outcome, job.evaluator.limits());
                 if let Err(e) = file.write_all(line.as_bytes()) {
                     failure = Some(SweepError::Io {
                         path: job.output.to_path_buf(),
@@ -233,7 +233,8 @@ fn reopen(
     let mut reader = BufReader::new(&file);
     let (mut kept, mut rows, mut line_no) = (0u64, 0u64, 0u64);
     let mut line = String::new();
-    let header = format.header(keys);
+    let limits = job.evaluator.limits();
+    let header = format.header(keys, limits);
     let total = job.shard.len(job.plan.len());
     loop {
         line.clear();
@@ -247,7 +248,7 @@ fn reopen(
                 return Err(SweepError::rows(
                     path,
                     format!(
-                        "--resume: the header is {:?}, this sweep's is {:?} (other keys?)",
+                        "--resume: the header is {:?}, this sweep's is {:?} (other keys, or --limits?)",
                         line.trim_end(),
                         header.as_deref().unwrap_or("").trim_end()
                     ),
@@ -257,7 +258,7 @@ fn reopen(
             continue;
         }
         let record = format
-            .decode(line.trim_end_matches('\n'), keys)
+            .decode(line.trim_end_matches('\n'), keys, limits)
             .map_err(|e| SweepError::rows(path, format!("line {line_no}: {e}")))?;
         let expected = job.shard.row(rows);
         let values: Vec<String> = if rows < total {

@@ -384,7 +384,6 @@ fn a_bad_spec_stops_before_any_work() {
         &["--vary", "object.mass=1", "--shard", "auto"],
         &["--vary", "object.mass=1", "--jobs", "0"],
         &["--vary", "object.mass=1", "--dt=-1"],
-        &["--vary", "object.mass=1", "--limits"],
     ];
     for case in cases {
         let e = sweep(&[&[s(&scene), "-o", s(&out)][..], case].concat());
@@ -406,16 +405,6 @@ fn a_bad_spec_stops_before_any_work() {
             .contains("expected a file name ending in .csv or .jsonl"),
         "{e}"
     );
-    let e = sweep(&[
-        s(&scene),
-        "--vary",
-        "object.mass=1",
-        "-o",
-        s(&out),
-        "--limits",
-    ])
-    .unwrap_err();
-    assert!(matches!(e, SweepError::LimitsUnavailable), "{e}");
 }
 
 #[test]
