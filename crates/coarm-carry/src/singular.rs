@@ -172,33 +172,8 @@ pub(crate) fn smallest_singular_value(jac: &Matrix6xX<f64>, mask: &[bool; 6]) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{DMatrix, Rotation3};
-
-    /// A 6 × n J = U Σ Vᵀ with the given singular values.
-    fn with_singular_values(sigma: &[f64], seed: f64) -> Matrix6xX<f64> {
-        let n = sigma.len();
-        let r1 = Rotation3::from_euler_angles(0.3 + seed, -1.1, 0.7).into_inner();
-        let r2 = Rotation3::from_euler_angles(-0.4, 0.9 * seed, 2.1).into_inner();
-        let mut u = DMatrix::zeros(6, 6);
-        u.view_mut((0, 0), (3, 3)).copy_from(&r1);
-        u.view_mut((3, 3), (3, 3)).copy_from(&r2);
-        let v = DMatrix::from_fn(n, n, |i, j| {
-            let r = Rotation3::from_euler_angles(seed, 0.5, -seed).into_inner();
-            if i < 3 && j < 3 && n >= 3 {
-                r[(i, j)]
-            } else if i == j {
-                1.0
-            } else {
-                0.0
-            }
-        });
-        let mut s = DMatrix::zeros(6, n);
-        for (i, x) in sigma.iter().enumerate() {
-            s[(i, i)] = *x;
-        }
-        let m = u * s * v.transpose();
-        Matrix6xX::from_fn(n, |i, j| m[(i, j)])
-    }
+    use crate::task::tests::with_singular_values;
+    use nalgebra::DMatrix;
 
     /// σ_min by a full SVD of the masked rows: an independent computation.
     fn svd_min(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {

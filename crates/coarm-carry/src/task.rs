@@ -178,12 +178,12 @@ pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6
 pub(crate) use crate::singular::smallest_singular_value;
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use nalgebra::{DMatrix, Rotation3};
 
     /// A 6 × n matrix U Σ Vᵀ with orthonormal U, V and the given singular values.
-    fn with_singular_values(sigma: &[f64], seed: f64) -> Matrix6xX<f64> {
+    pub(crate) fn with_singular_values(sigma: &[f64], seed: f64) -> Matrix6xX<f64> {
         let n = sigma.len();
         let r1 = Rotation3::from_euler_angles(0.3 + seed, -1.1, 0.7).into_inner();
         let r2 = Rotation3::from_euler_angles(-0.4, 0.9 * seed, 2.1).into_inner();

@@ -61,7 +61,7 @@ impl Format {
     }
 
     /// The first line of a file of rows with these keys (CSV only), with its newline;
-    /// `limits`: with the [`LIMIT_COLUMNS`].
+    /// `limits`: with the limit columns `payload_kg` and `duration_s`.
     pub fn header(self, keys: &[String], limits: bool) -> Option<String> {
         (self == Format::Csv).then(|| {
             let columns = std::iter::once("row")
@@ -72,7 +72,7 @@ impl Format {
         })
     }
 
-    /// One row as a line, with its newline; `limits`: with the [`LIMIT_COLUMNS`].
+    /// One row as a line, with its newline; `limits`: with the limit columns `payload_kg` and `duration_s`.
     pub fn encode(
         self,
         index: u64,
@@ -132,7 +132,7 @@ impl Format {
     }
 
     /// Reads one line (without its newline) of a file of rows with these keys (and the
-    /// [`LIMIT_COLUMNS`] when `limits`).
+    /// limit columns when `limits`).
     pub fn decode(self, line: &str, keys: &[String], limits: bool) -> Result<Record, String> {
         match self {
             Format::Csv => {
