@@ -1,8 +1,15 @@
 //! `coarm internal`: the internal force of recorded grasp wrenches by three definitions —
 //! Eqs. (8)–(9) of the paper, the virtual linkage's (Williams & Khatib) and
-//! Erhart–Hirche's.
+//! Erhart–Hirche's — in two forms, told apart by which of `--measured` and `--scene` is
+//! given (exactly one is required):
 //!
-//! JSON keys: `scene`, `axes`, `samples` (per sample: `t`; Eq. (9): `force`, `moment`
+//! - `coarm internal SCENE --measured FILE.csv`: the positional is the scene, the CSV
+//!   holds wrenches already at the grasps;
+//! - `coarm internal RUN.mcap --scene SCENE`: the positional is a ROS 2 bag in MCAP, read
+//!   by `coarm-record` (its options are refused with `--measured`).
+//!
+//! JSON of the CSV form:
+//! keys `scene`, `axes`, `samples` (per sample: `t`; Eq. (9): `force`, `moment`
 //! and `arms` (`name`, `force`, `moment`, `moment_about_com`, object axes);
 //! `virtual_linkage`: `force`, `moment`, `largest_squeeze`, `pairs` (`first`, `second`,
 //! `distance`, `squeeze`) and `arms` (`name`, `force`, `moment`, world axes);
@@ -12,6 +19,8 @@
 
 use crate::report::{Table, num, v3};
 use crate::{InputError, load_scene, scene_xi};
+use clap::ArgGroup;
+use coarm_record::cli::{AnalysisArgs, InternalArgs, ReadArgs, ReadOptions, run_internal};
 use coarm_scene::Scene;
 use coarm_scene::measured::read_measured;
 use coarm_stick::{
@@ -19,20 +28,88 @@ use coarm_stick::{
     internal_force, virtual_linkage_internal,
 };
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// Arguments of `coarm internal`.
+/// Arguments of `coarm internal`: `SCENE --measured FILE.csv` or `RUN.mcap --scene SCENE`.
 #[derive(clap::Args)]
+#[command(group(ArgGroup::new("form").required(true).args(["measured", "scene"])))]
+#[command(group(
+    ArgGroup::new("recording_options")
+        .multiple(true)
+        .args(ReadOptions::IDS)
+        .args(AnalysisArgs::IDS)
+))]
 pub struct Args {
-    /// The scene file (TOML) the recording belongs to.
-    scene: PathBuf,
+    /// With `--measured`: the scene file (TOML). With `--scene`: the recording, a ROS 2 bag
+    /// in MCAP.
+    #[arg(value_name = "SCENE | RUN.mcap")]
+    input: PathBuf,
     /// Recorded wrist wrenches: CSV `t,arm,fx,fy,fz,nx,ny,nz`, grasp axes, applied by
-    /// each arm to the object, moments about the grasp origin.
-    #[arg(long, value_name = "FILE.csv")]
-    measured: PathBuf,
+    /// each arm to the object, moments about the grasp origin (the positional is the scene).
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "recording_options")]
+    measured: Option<PathBuf>,
+    /// The scene (TOML, each arm's `ft` table) of the recording given as the positional.
+    #[arg(long, value_name = "SCENE")]
+    scene: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Reading a recording (with `--scene`).
+    #[command(flatten, next_help_heading = "Recording (with --scene)")]
+    read: ReadOptions,
+    /// What to compute on a recording (with `--scene`).
+    #[command(flatten, next_help_heading = "Recording (with --scene)")]
+    analysis: AnalysisArgs,
+}
+
+/// Whether `path` names an MCAP file by its extension.
+fn is_mcap(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+}
+
+/// Runs `coarm internal` in the form its arguments ask for.
+pub fn run(args: &Args) -> Result<(), InputError> {
+    match (&args.measured, &args.scene) {
+        (Some(measured), None) => {
+            if is_mcap(&args.input) {
+                return Err(InputError(format!(
+                    "{}: with --measured the positional is the scene (TOML); for a recording: \
+                     coarm internal {} --scene SCENE",
+                    args.input.display(),
+                    args.input.display()
+                )));
+            }
+            run_measured(&args.input, measured, args.json)
+        }
+        (None, Some(scene)) => {
+            if !is_mcap(&args.input) {
+                return Err(InputError(format!(
+                    "{}: with --scene the positional is the recording (RUN.mcap, a ROS 2 bag in \
+                     MCAP); for wrenches in CSV: coarm internal SCENE --measured FILE.csv",
+                    args.input.display()
+                )));
+            }
+            let recording = InternalArgs {
+                read: ReadArgs {
+                    recording: args.input.clone(),
+                    scene: scene.clone(),
+                    options: args.read.clone(),
+                    json: args.json,
+                },
+                analysis: args.analysis.clone(),
+            };
+            run_internal(&recording)
+                .map(|_| ())
+                .map_err(|e| InputError(e.to_string()))
+        }
+        // The `form` group admits exactly one of the two; kept for a caller that builds `Args` otherwise.
+        _ => Err(InputError(
+            "expected exactly one of --measured FILE.csv (the positional is the scene) and \
+             --scene SCENE (the positional is the recording)"
+                .into(),
+        )),
+    }
 }
 
 /// Largest value and root mean square of a series.
@@ -149,10 +226,10 @@ fn world_arms<'a>(scene: &'a Scene, wrenches: &[Wrench]) -> Vec<JsonWorldArm<'a>
         .collect()
 }
 
-/// Runs `coarm internal`.
-pub fn run(args: &Args) -> Result<(), InputError> {
-    let scene = load_scene(&args.scene)?;
-    let measured = read_measured(&args.measured, &scene)?;
+/// Runs `coarm internal SCENE --measured FILE.csv`.
+fn run_measured(scene_path: &Path, measured_path: &Path, json: bool) -> Result<(), InputError> {
+    let scene = load_scene(scene_path)?;
+    let measured = read_measured(measured_path, &scene)?;
     let (grasps, xi) = (scene.grasps(), scene_xi(&scene)?);
     let mut world = vec![Wrench::default(); grasps.len()];
     let mut results: Vec<Internal> = Vec::with_capacity(measured.len());
@@ -160,14 +237,14 @@ pub fn run(args: &Args) -> Result<(), InputError> {
         let at = |e: &dyn std::fmt::Display| {
             InputError(format!(
                 "{}: t = {}: {e}",
-                args.measured.display(),
+                measured_path.display(),
                 sample.t
             ))
         };
         let state = scene.trajectory.state_at(sample.t).ok_or_else(|| {
             InputError(format!(
                 "{}: t = {}: expected a time inside the trajectory [{}, {}] s",
-                args.measured.display(),
+                measured_path.display(),
                 sample.t,
                 scene.trajectory.start(),
                 scene.trajectory.end()
@@ -212,7 +289,7 @@ pub fn run(args: &Args) -> Result<(), InputError> {
         force: summary(|r| r.erhart_hirche.force),
         moment: summary(|r| r.erhart_hirche.moment),
     };
-    if args.json {
+    if json {
         let out = JsonOutput {
             scene: &scene.name,
             axes: "Eq. (9) per-arm vectors in object axes, moment about the grasp origin, \

@@ -36,7 +36,9 @@ enum Command {
     },
     /// The grasp wrenches of the paper's Eqs. (4)–(6) along the trajectory.
     Distribute(distribute::Args),
-    /// Internal force and moment (Eqs. (8)–(9)) of recorded grasp wrenches.
+    /// Internal force and moment (Eq. (9), virtual linkage, Erhart–Hirche) of recorded
+    /// wrenches: `SCENE --measured FILE.csv` (wrenches at the grasps) or `RUN.mcap --scene
+    /// SCENE` (a ROS 2 bag of wrist F/T sensors and joint states). Exit 2 on bad input.
     Internal(internal::Args),
     /// Is the carry feasible? Every joint's torque, rate and position against its limits.
     /// Exit 0 feasible, 1 infeasible, 2 bad input.

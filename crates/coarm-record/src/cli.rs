@@ -4,9 +4,7 @@
 use crate::carry::MotionSource;
 use crate::clock::Ticks;
 use crate::error::RecordError;
-use crate::internal::{
-    InternalDefinition, InternalOptions, VirtualStickInternal, analyse_internal,
-};
+use crate::internal::{Definition, InternalDefinition, InternalOptions, analyse_internal};
 use crate::output::{AnalysisLog, InternalChannels, utilization};
 use crate::pipeline::{PassOptions, Stamp};
 use crate::replay::replay;
@@ -15,7 +13,7 @@ use coarm_log::utilization_topic;
 use coarm_scene::Scene;
 use std::path::PathBuf;
 
-/// How the recording is read (shared by `internal` and `replay`).
+/// The recording and its scene (shared by `internal` and `replay`).
 #[derive(clap::Args, Debug, Clone)]
 pub struct ReadArgs {
     /// The recording: a ROS 2 bag in MCAP.
@@ -23,6 +21,17 @@ pub struct ReadArgs {
     /// The scene file (TOML) with each arm's `ft` table.
     #[arg(long)]
     pub scene: PathBuf,
+    /// How to read it.
+    #[command(flatten)]
+    pub options: ReadOptions,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// How a recording is read and where its analysis goes.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ReadOptions {
     /// Which stamp places a message on the clock.
     #[arg(long, value_enum, default_value_t = Stamp::Header)]
     pub stamp: Stamp,
@@ -44,15 +53,24 @@ pub struct ReadArgs {
     /// Savitzky–Golay polynomial order (≥ 2).
     #[arg(long, default_value_t = crate::smooth::DEFAULT_ORDER)]
     pub sg_order: usize,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
     /// Also write the analysis as MCAP channels stamped like the recording.
     #[arg(long, value_name = "OUT.mcap")]
     pub mcap: Option<PathBuf>,
 }
 
-impl ReadArgs {
+impl ReadOptions {
+    /// The argument ids of these options (for a command that offers them beside another form).
+    pub const IDS: [&'static str; 8] = [
+        "stamp",
+        "rate",
+        "max_gap",
+        "reorder_window",
+        "epoch",
+        "sg_half",
+        "sg_order",
+        "mcap",
+    ];
+
     /// The pass options these arguments ask for.
     pub fn pass(&self) -> Result<PassOptions, RecordError> {
         let bad = |what: String| Err(RecordError::Scene(what));
@@ -88,7 +106,9 @@ impl ReadArgs {
             until: None,
         })
     }
+}
 
+impl ReadArgs {
     fn scene(&self) -> Result<Scene, RecordError> {
         Scene::load(&self.scene).map_err(|e| RecordError::Scene(e.to_string()))
     }
@@ -112,6 +132,23 @@ pub struct InternalArgs {
     /// The recording and how to read it.
     #[command(flatten)]
     pub read: ReadArgs,
+    /// What to compute.
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+}
+
+/// What `coarm internal RUN.mcap` computes.
+#[derive(clap::Args, Debug, Clone)]
+pub struct AnalysisArgs {
+    /// The definitions of the internal force to report, comma-separated, in this order.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_values_t = Definition::ALL,
+        value_name = "LIST"
+    )]
+    pub definitions: Vec<Definition>,
     /// Where the object's motion comes from.
     #[arg(long, value_enum, default_value_t = MotionArg::Trajectory)]
     pub motion: MotionArg,
@@ -124,10 +161,16 @@ pub struct InternalArgs {
     pub object_frame: Option<String>,
 }
 
+impl AnalysisArgs {
+    /// The argument ids of these options (for a command that offers them beside another form).
+    pub const IDS: [&'static str; 4] = ["definitions", "motion", "pose_topic", "object_frame"];
+}
+
 /// Runs `coarm internal RUN.mcap`: prints the summary (or JSON) and returns it.
 pub fn run_internal(args: &InternalArgs) -> Result<crate::internal::InternalReport, RecordError> {
     let scene = args.read.scene()?;
-    let motion = match (args.motion, &args.pose_topic, &args.object_frame) {
+    let a = &args.analysis;
+    let motion = match (a.motion, &a.pose_topic, &a.object_frame) {
         (MotionArg::Trajectory, None, None) => MotionSource::Trajectory,
         (MotionArg::Kinematics, None, None) => MotionSource::Kinematics,
         (MotionArg::Topic, Some(t), None) => MotionSource::PoseTopic(t.clone()),
@@ -142,14 +185,20 @@ pub fn run_internal(args: &InternalArgs) -> Result<crate::internal::InternalRepo
         }
     };
     let options = InternalOptions {
-        pass: args.read.pass()?,
+        pass: args.read.options.pass()?,
         motion,
     };
+    let mut chosen: Vec<Definition> = Vec::new();
+    for d in &a.definitions {
+        if !chosen.contains(d) {
+            chosen.push(*d);
+        }
+    }
     let mut definitions: Vec<Box<dyn InternalDefinition>> =
-        vec![Box::new(VirtualStickInternal::default())];
+        chosen.iter().map(|d| d.build(scene.arms.len())).collect();
     let names: Vec<&str> = definitions.iter().map(|d| d.name()).collect();
     let arms: Vec<String> = scene.arms.iter().map(|a| a.name.clone()).collect();
-    let mut log = match &args.read.mcap {
+    let mut log = match &args.read.options.mcap {
         Some(path) => {
             let mut log = AnalysisLog::create(path)?;
             let channels = InternalChannels::new(&mut log, &names, &arms)?;
@@ -186,6 +235,12 @@ pub fn run_internal(args: &InternalArgs) -> Result<crate::internal::InternalRepo
                 d.moment.t_max,
                 d.moment.rms
             );
+            if let Some(s) = &d.largest_squeeze {
+                println!(
+                    "  {}: largest squeeze between two grasps max {:.4} N at t = {:.3} s, RMS {:.4} N",
+                    d.name, s.max, s.t_max, s.rms
+                );
+            }
         }
         for a in &report.arms {
             println!(
@@ -222,7 +277,7 @@ pub struct ReplayArgs {
 pub fn run_replay(args: &ReplayArgs) -> Result<crate::replay::ReplayReport, RecordError> {
     let scene = args.read.scene()?;
     let rigs = coarm_carry::rigs(&scene)?;
-    let mut log = match &args.read.mcap {
+    let mut log = match &args.read.options.mcap {
         Some(path) => {
             let mut log = AnalysisLog::create(path)?;
             let channels = scene
@@ -249,7 +304,7 @@ pub fn run_replay(args: &ReplayArgs) -> Result<crate::replay::ReplayReport, Reco
     let report = replay(
         &args.read.recording,
         &scene,
-        &args.read.pass()?,
+        &args.read.options.pass()?,
         |tick, tau| {
             let Some((log, channels)) = &mut log else {
                 return Ok(());

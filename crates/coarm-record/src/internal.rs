@@ -1,6 +1,7 @@
 //! `coarm internal RUN.mcap`: the internal force of a recorded carry, per tick, by every
-//! definition given (Eq. (9) of the paper first), and each arm's deviation from the
-//! virtual-stick allocation of Eqs. (4)–(6) for the recorded motion; streaming summaries.
+//! definition chosen — Eq. (9) of the paper, the virtual linkage's (Williams & Khatib),
+//! Erhart–Hirche's — and each arm's deviation from the virtual-stick allocation of
+//! Eqs. (4)–(6) for the recorded motion; streaming summaries.
 
 use crate::carry::{CarryTick, MotionSource, RecordedCarry};
 use crate::error::RecordError;
@@ -8,12 +9,15 @@ use crate::pipeline::{PassOptions, PassReport, run_pass};
 use crate::sensor::reading_at_rest;
 use coarm_scene::{Scene, SensorBias};
 use coarm_stick::{
-    ArmInternal, ArmWrench, Grasp, ObjectMotion, RigidObject, StickError, Wrench, allocate_into,
-    internal_force_into,
+    ArmInternal, ArmWrench, ErhartHirche, Grasp, GraspPair, ObjectMotion, RigidObject, StickError,
+    Wrench, allocate_into, grasp_pairs, internal_force_into, virtual_linkage_internal_into,
 };
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::path::Path;
+
+/// The name of Eq. (9)'s definition in reports and channels.
+pub const EQ9: &str = "eq9";
 
 /// What a definition of the internal force sees at one tick.
 pub struct InternalInputs<'a> {
@@ -29,6 +33,8 @@ pub struct InternalInputs<'a> {
     pub gravity: &'a Vector3<f64>,
     /// The wrench each arm applies to the object, grasp axes, about the grasp origin.
     pub measured: &'a [Wrench],
+    /// The same in world axes.
+    pub measured_world: &'a [Wrench],
 }
 
 /// One definition of the internal (squeeze) wrench, evaluated tick by tick.
@@ -37,6 +43,11 @@ pub trait InternalDefinition {
     fn name(&self) -> &'static str;
     /// Its force and moment magnitudes at one tick.
     fn evaluate(&mut self, x: &InternalInputs) -> Result<InternalValue, StickError>;
+    /// Each arm's internal wrench at the last tick (world axes, moment about its grasp
+    /// origin), for the definitions that keep one; Eq. (8)'s are [`InternalSample::deviations`].
+    fn arm_wrenches(&self) -> &[Wrench] {
+        &[]
+    }
 }
 
 /// An internal force and moment magnitude.
@@ -46,6 +57,39 @@ pub struct InternalValue {
     pub force: f64,
     /// N·m.
     pub moment: f64,
+    /// The virtual linkage's largest squeeze max |s_ij| between two grasps, N (> 0
+    /// compresses); `None` for the definitions without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub largest_squeeze: Option<f64>,
+}
+
+/// The definitions of the internal force `coarm internal` offers.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Definition {
+    /// Eqs. (8)–(9): the measured wrench less the virtual stick's plan.
+    Eq9,
+    /// The virtual linkage of Williams & Khatib: squeeze along the lines between grasps.
+    VirtualLinkage,
+    /// Erhart & Hirche's (I − G*G) h.
+    ErhartHirche,
+}
+
+impl Definition {
+    /// All of them, in report order.
+    pub const ALL: [Definition; 3] = [
+        Definition::Eq9,
+        Definition::VirtualLinkage,
+        Definition::ErhartHirche,
+    ];
+
+    /// Its evaluator for a carry by `arms` arms.
+    pub fn build(self, arms: usize) -> Box<dyn InternalDefinition> {
+        match self {
+            Definition::Eq9 => Box::new(VirtualStickInternal::default()),
+            Definition::VirtualLinkage => Box::new(VirtualLinkageDefinition::default()),
+            Definition::ErhartHirche => Box::new(ErhartHircheDefinition::new(arms)),
+        }
+    }
 }
 
 /// Eq. (9) of the paper: |F_c^in| = ½ Σ |F_i^in|, |N_c^in| = ½ Σ |N_i^in + L_i × F_i^in|.
@@ -57,7 +101,7 @@ pub struct VirtualStickInternal {
 
 impl InternalDefinition for VirtualStickInternal {
     fn name(&self) -> &'static str {
-        "eq9"
+        EQ9
     }
     fn evaluate(&mut self, x: &InternalInputs) -> Result<InternalValue, StickError> {
         self.arms.resize(x.grasps.len(), ArmInternal::default());
@@ -73,7 +117,89 @@ impl InternalDefinition for VirtualStickInternal {
         Ok(InternalValue {
             force: n.force,
             moment: n.moment,
+            largest_squeeze: None,
         })
+    }
+}
+
+/// The virtual linkage of Williams & Khatib ([`coarm_stick::virtual_linkage_internal_into`]):
+/// ½ Σ |f_i^int|, ½ Σ |n_i^int| and the largest squeeze s_ij along the line of two grasps.
+/// Depends on the grasp positions and the object's orientation only.
+#[derive(Debug, Clone, Default)]
+pub struct VirtualLinkageDefinition {
+    /// h_int,i per arm at the last tick: world axes, moment about grasp origin i.
+    pub arms: Vec<Wrench>,
+    /// The squeeze of every pair of grasps at the last tick.
+    pub pairs: Vec<GraspPair>,
+}
+
+impl InternalDefinition for VirtualLinkageDefinition {
+    fn name(&self) -> &'static str {
+        "virtual_linkage"
+    }
+    fn evaluate(&mut self, x: &InternalInputs) -> Result<InternalValue, StickError> {
+        let m = x.grasps.len();
+        self.arms.resize(m, Wrench::default());
+        self.pairs.resize(grasp_pairs(m), GraspPair::default());
+        let n = virtual_linkage_internal_into(
+            x.grasps,
+            &x.motion.orientation,
+            x.measured_world,
+            &mut self.arms,
+            &mut self.pairs,
+        )?;
+        Ok(InternalValue {
+            force: n.force,
+            moment: n.moment,
+            largest_squeeze: Some(n.largest_squeeze),
+        })
+    }
+    fn arm_wrenches(&self) -> &[Wrench] {
+        &self.arms
+    }
+}
+
+/// Erhart & Hirche's internal wrench (I − G*G) h ([`coarm_stick::ErhartHirche::internal_into`]):
+/// ½ Σ |f_i^int| and ½ Σ |n_i^int + r_i × f_i^int|. Depends on the grasps, the object's
+/// mass, inertia and orientation and ξ, not on the motion.
+#[derive(Debug, Clone)]
+pub struct ErhartHircheDefinition {
+    allocator: ErhartHirche,
+    /// h_int,i per arm at the last tick: world axes, moment about grasp origin i.
+    pub arms: Vec<Wrench>,
+}
+
+impl ErhartHircheDefinition {
+    /// For a carry by `arms` arms.
+    pub fn new(arms: usize) -> Self {
+        ErhartHircheDefinition {
+            allocator: ErhartHirche::new(arms),
+            arms: vec![Wrench::default(); arms],
+        }
+    }
+}
+
+impl InternalDefinition for ErhartHircheDefinition {
+    fn name(&self) -> &'static str {
+        "erhart_hirche"
+    }
+    fn evaluate(&mut self, x: &InternalInputs) -> Result<InternalValue, StickError> {
+        let n = self.allocator.internal_into(
+            x.object,
+            x.grasps,
+            x.xi,
+            &x.motion.orientation,
+            x.measured_world,
+            &mut self.arms,
+        )?;
+        Ok(InternalValue {
+            force: n.force,
+            moment: n.moment,
+            largest_squeeze: None,
+        })
+    }
+    fn arm_wrenches(&self) -> &[Wrench] {
+        &self.arms
     }
 }
 
@@ -120,6 +246,8 @@ pub struct Deviation {
 pub struct InternalSample {
     /// One per definition, in the order given.
     pub values: Vec<InternalValue>,
+    /// Per definition, its [`InternalDefinition::arm_wrenches`].
+    pub arm_wrenches: Vec<Vec<Wrench>>,
     /// One per arm.
     pub deviations: Vec<Deviation>,
     /// The allocation of Eqs. (4)–(6), one per arm.
@@ -135,6 +263,9 @@ pub struct DefinitionSummary {
     pub force: Stat,
     /// Of the moment magnitude.
     pub moment: Stat,
+    /// Of the largest squeeze, for the virtual linkage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub largest_squeeze: Option<Stat>,
 }
 
 /// Summaries of one arm.
@@ -276,11 +407,13 @@ pub fn analyse_internal(
     let m = grasps.len();
     let mut sample = InternalSample {
         values: vec![InternalValue::default(); definitions.len()],
+        arm_wrenches: vec![Vec::with_capacity(m); definitions.len()],
         deviations: vec![Deviation::default(); m],
         allocation: vec![ArmWrench::default(); m],
     };
     let mut measured = vec![Wrench::default(); m];
-    let mut value_stats = vec![(Stat::default(), Stat::default()); definitions.len()];
+    let mut measured_world = vec![Wrench::default(); m];
+    let mut value_stats = vec![(Stat::default(), Stat::default(), None); definitions.len()];
     let mut arm_stats = vec![(Stat::default(), Stat::default()); m];
     let mut spread: Option<(Stat, Stat)> = None;
     let (mut samples, mut outside) = (0u64, 0u64);
@@ -292,8 +425,9 @@ pub fn analyse_internal(
         }
         let c = &carry.current;
         let stick = |error| RecordError::Stick { t: tick.t, error };
-        for (slot, arm) in measured.iter_mut().zip(&c.arms) {
+        for ((slot, world), arm) in measured.iter_mut().zip(&mut measured_world).zip(&c.arms) {
             *slot = arm.on_object_grasp;
+            *world = arm.on_object;
         }
         let motion = c.object.motion();
         let inputs = InternalInputs {
@@ -303,15 +437,22 @@ pub fn analyse_internal(
             motion: &motion,
             gravity: &scene.gravity,
             measured: &measured,
+            measured_world: &measured_world,
         };
-        for ((d, slot), (fs, ms)) in definitions
+        for (((d, slot), arms), (fs, ms, ss)) in definitions
             .iter_mut()
             .zip(&mut sample.values)
+            .zip(&mut sample.arm_wrenches)
             .zip(&mut value_stats)
         {
             *slot = d.evaluate(&inputs).map_err(stick)?;
+            arms.clear();
+            arms.extend_from_slice(d.arm_wrenches());
             fs.add(tick.t, slot.force);
             ms.add(tick.t, slot.moment);
+            if let Some(s) = slot.largest_squeeze {
+                ss.get_or_insert_with(Stat::default).add(tick.t, s);
+            }
         }
         allocate_into(
             &scene.object,
@@ -361,10 +502,11 @@ pub fn analyse_internal(
         definitions: definitions
             .iter()
             .zip(value_stats)
-            .map(|(d, (force, moment))| DefinitionSummary {
+            .map(|(d, (force, moment, largest_squeeze))| DefinitionSummary {
                 name: d.name(),
                 force,
                 moment,
+                largest_squeeze,
             })
             .collect(),
         arms: carry

@@ -5,15 +5,16 @@
 //!
 //! | topic | message | what |
 //! |---|---|---|
-//! | `/internal_force` | `internalforce.InternalForce` | Eq. (9) |
-//! | `/internal_force/<definition>` | `internalforce.InternalForce` | every further definition |
+//! | `/internal_force` | `internalforce.InternalForce` | Eq. (9) (`--definitions` with `eq9`) |
+//! | `/internal_force/virtual_linkage` | `internalload.InternalLoad` | the virtual linkage's, with its largest squeeze |
+//! | `/internal_force/erhart_hirche` | `internalload.InternalLoad` | Erhart–Hirche's |
 //! | `/<arm>/wrench_object` | `graspwrench.GraspWrench` | the compensated wrench on the object |
 //! | `/<arm>/deviation` | `graspwrench.GraspWrench` | it less the virtual-stick allocation |
 //! | `/<arm>/utilization` | `jointutilization.JointUtilization` | replay: τ against the limits |
 
 use crate::carry::CarryTick;
 use crate::error::RecordError;
-use crate::internal::InternalSample;
+use crate::internal::{EQ9, InternalSample};
 use coarm_log::messages::{GraspWrench, InternalForce, JointUtilization};
 use coarm_log::{INTERNAL_FORCE_TOPIC, Pending};
 use coarm_stick::Wrench;
@@ -25,6 +26,36 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+
+/// The internal force by one definition other than Eq. (9) at one tick.
+#[derive(foxglove::Encode, Debug, Clone, Default, PartialEq)]
+pub struct InternalLoad {
+    /// Sample time (the message's log time).
+    pub timestamp: Timestamp,
+    /// The definition: `virtual_linkage` or `erhart_hirche`.
+    pub definition: String,
+    /// ½ Σ |f_i^int|, N.
+    pub force: f64,
+    /// The definition's internal moment magnitude, N·m.
+    pub moment: f64,
+    /// The virtual linkage's max |s_ij| between two grasps (> 0 compresses), N; NaN for
+    /// a definition without pairs.
+    pub largest_squeeze: f64,
+    /// Each arm's internal force f_i^int, world axes, N (scene arm order).
+    pub arm_force: Vec<Vector3>,
+    /// Each arm's internal moment about its grasp origin, world axes, N·m.
+    pub arm_moment: Vec<Vector3>,
+}
+
+/// The channel of a definition's internal force: Eq. (9) on `/internal_force`, any other
+/// on `/internal_force/<definition>`.
+pub fn internal_topic(definition: &str) -> String {
+    if definition == EQ9 {
+        INTERNAL_FORCE_TOPIC.to_string()
+    } else {
+        format!("{INTERNAL_FORCE_TOPIC}/{definition}")
+    }
+}
 
 /// `/<arm>/wrench_object`.
 pub fn wrench_object_topic(arm: &str) -> String {
@@ -159,26 +190,28 @@ fn grasp_wrench(stamp: i64, w: &Wrench, grasp: &Rotation3<f64>) -> GraspWrench {
 
 /// The channels of `coarm internal --mcap`.
 pub struct InternalChannels {
-    definitions: Vec<u16>,
+    /// Per definition: its name (`eq9` writes `InternalForce`) and channel.
+    definitions: Vec<(&'static str, u16)>,
     wrench: Vec<u16>,
     deviation: Vec<u16>,
 }
 
 impl InternalChannels {
-    /// One channel per definition (the first on `/internal_force`) and two per arm.
+    /// One channel per definition ([`internal_topic`]) and two per arm.
     pub fn new(
         log: &mut AnalysisLog,
-        definitions: &[&str],
+        definitions: &[&'static str],
         arms: &[String],
     ) -> Result<Self, RecordError> {
         let mut d = Vec::new();
-        for (k, name) in definitions.iter().enumerate() {
-            let topic = if k == 0 {
-                INTERNAL_FORCE_TOPIC.to_string()
+        for &name in definitions {
+            let topic = internal_topic(name);
+            let channel = if name == EQ9 {
+                log.channel::<InternalForce>(&topic)?
             } else {
-                format!("{INTERNAL_FORCE_TOPIC}/{name}")
+                log.channel::<InternalLoad>(&topic)?
             };
-            d.push(log.channel::<InternalForce>(&topic)?);
+            d.push((name, channel));
         }
         let mut wrench = Vec::new();
         let mut deviation = Vec::new();
@@ -201,13 +234,27 @@ impl InternalChannels {
         s: &InternalSample,
     ) -> Result<(), RecordError> {
         let stamp = c.tick.stamp;
-        for (&ch, v) in self.definitions.iter().zip(&s.values) {
-            let msg = InternalForce {
-                timestamp: timestamp(stamp),
-                force: v.force,
-                moment: v.moment,
-            };
-            log.write(ch, stamp, &msg)?;
+        for ((&(name, ch), v), arms) in self.definitions.iter().zip(&s.values).zip(&s.arm_wrenches)
+        {
+            if name == EQ9 {
+                let msg = InternalForce {
+                    timestamp: timestamp(stamp),
+                    force: v.force,
+                    moment: v.moment,
+                };
+                log.write(ch, stamp, &msg)?;
+            } else {
+                let msg = InternalLoad {
+                    timestamp: timestamp(stamp),
+                    definition: name.to_string(),
+                    force: v.force,
+                    moment: v.moment,
+                    largest_squeeze: v.largest_squeeze.unwrap_or(f64::NAN),
+                    arm_force: arms.iter().map(|w| v3(&w.force)).collect(),
+                    arm_moment: arms.iter().map(|w| v3(&w.moment)).collect(),
+                };
+                log.write(ch, stamp, &msg)?;
+            }
         }
         for (k, arm) in c.arms.iter().enumerate() {
             let rot = arm.grasp.rotation.to_rotation_matrix();

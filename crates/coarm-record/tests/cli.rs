@@ -49,6 +49,8 @@ fn internal_writes_its_channels_on_the_recordings_stamps() {
         topics,
         [
             "/internal_force",
+            "/internal_force/erhart_hirche",
+            "/internal_force/virtual_linkage",
             "/left/deviation",
             "/left/wrench_object",
             "/right/deviation",
