@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod carry;
+pub mod cdr_read;
 pub mod cli;
 pub mod clock;
 mod error;

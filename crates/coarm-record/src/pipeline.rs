@@ -3,9 +3,10 @@
 //! and interpolate everything at the common clock's ticks, handing each tick to the
 //! analysis. Memory is bounded by the reorder window and the smoothing windows.
 
+use crate::cdr_read::{self, JointStateRef};
 use crate::clock::{Gap, Reorder, Resampler, Stamped, Ticks};
 use crate::error::{LogTime, RecordError};
-use crate::ros::{self, JointState, MessageType, PoseStamped, TfMessage, WrenchStamped};
+use crate::ros::{self, MessageType, PoseStamped, TfMessage};
 use crate::smooth::SavitzkyGolay;
 use crate::source::{MessageRef, Wanted, read_messages};
 use std::path::Path;
@@ -403,35 +404,50 @@ fn decode(
     };
     match &input.kind {
         InputKind::Wrench => {
-            let w: WrenchStamped = ros::decode(m.data).map_err(fail)?;
-            let v = w.wrench.components();
+            let (stamp, v) = cdr_read::wrench_stamped(m.data).map_err(fail)?;
             finite("wrench (force xyz, torque xyz)", &v)?;
-            Ok(Some((w.header.stamp.nanos(), v.to_vec())))
+            Ok(Some((stamp, v.to_vec())))
         }
         InputKind::Joints { joints, urdf } => {
-            let js: JointState = ros::decode(m.data).map_err(fail)?;
-            let map = match &lane.joint_map {
-                Some(map) => map,
-                None => lane
-                    .joint_map
-                    .insert(joint_map(&js, joints, urdf, input, m, path)?),
+            let js = match &lane.joint_map {
+                Some(map) => {
+                    let js = JointStateRef::read(m.data, |i, name| match map.names.get(i) {
+                        Some(first) if first == name => Ok(()),
+                        _ => Err(format!(
+                            "joint name {i} is {name:?}; the first message's names are {:?}",
+                            map.names
+                        )),
+                    })
+                    .map_err(fail)?;
+                    if js.joints != map.names.len() {
+                        return Err(fail(format!(
+                            "{} joint names; the first message's are {:?}",
+                            js.joints, map.names
+                        )));
+                    }
+                    js
+                }
+                None => {
+                    let mut names = Vec::new();
+                    let js = JointStateRef::read(m.data, |_, name| {
+                        names.push(name.to_string());
+                        Ok(())
+                    })
+                    .map_err(fail)?;
+                    let map = joint_map(&names, js.lengths(), joints, urdf, input, m, path)?;
+                    lane.joint_map = Some(map);
+                    js
+                }
             };
-            if js.name != map.names {
-                return Err(fail(format!(
-                    "joint names {:?} differ from the first message's {:?}",
-                    js.name, map.names
-                )));
-            }
-            let n = js.name.len();
-            let lengths_ok = js.position.len() == n
-                && js.velocity.len() == if map.velocity { n } else { 0 }
-                && js.effort.len() == if map.effort { n } else { 0 };
+            let map = lane.joint_map.as_ref().expect("set above");
+            let n = js.joints;
+            let [positions, velocities, efforts] = js.lengths();
+            let lengths_ok = positions == n
+                && velocities == if map.velocity { n } else { 0 }
+                && efforts == if map.effort { n } else { 0 };
             if !lengths_ok {
                 return Err(fail(format!(
-                    "{n} names but {} positions, {} velocities, {} efforts (the first message had {})",
-                    js.position.len(),
-                    js.velocity.len(),
-                    js.effort.len(),
+                    "{n} names but {positions} positions, {velocities} velocities, {efforts} efforts (the first message had {})",
                     [
                         "positions",
                         if map.velocity { "velocities" } else { "" },
@@ -444,17 +460,20 @@ fn decode(
                     .join(", ")
                 )));
             }
-            finite("position", &js.position)?;
-            finite("velocity", &js.velocity)?;
-            finite("effort", &js.effort)?;
             // Model order: value of model joint j is at message index map.index[j].
-            let mut v = Vec::with_capacity(3 * n);
-            for arr in [&js.position, &js.velocity, &js.effort] {
-                if !arr.is_empty() {
-                    v.extend(map.index.iter().map(|&i| arr[i]));
+            let mut v = Vec::with_capacity(4 * n);
+            for (which, what) in ["position", "velocity", "effort"].iter().enumerate() {
+                if js.lengths()[which] == 0 {
+                    continue;
                 }
+                if let Some((i, x)) = js.array(which).enumerate().find(|(_, x)| !x.is_finite()) {
+                    return Err(fail(format!(
+                        "{what}[{i}] is {x} (expected a finite number)"
+                    )));
+                }
+                v.extend(map.index.iter().map(|&i| js.value(which, i)));
             }
-            Ok(Some((js.header.stamp.nanos(), v)))
+            Ok(Some((js.stamp, v)))
         }
         InputKind::Pose { child } => {
             let (stamp, pose) = match child {
@@ -493,7 +512,8 @@ fn decode(
 
 /// Matches the first joint-state message's names to the model's joints.
 fn joint_map(
-    js: &JointState,
+    names: &[String],
+    [_, velocities, efforts]: [usize; 3],
     joints: &[String],
     urdf: &str,
     input: &Input,
@@ -507,7 +527,7 @@ fn joint_map(
         reason,
         joints: format!("the URDF {urdf} has joints: {}", joints.join(", ")),
     };
-    if let Some(unknown) = js.name.iter().find(|n| !joints.contains(n)) {
+    if let Some(unknown) = names.iter().find(|n| !joints.contains(n)) {
         return Err(err(format!(
             "joint {unknown:?} is not a moving joint of the arm"
         )));
@@ -515,17 +535,17 @@ fn joint_map(
     let index = joints
         .iter()
         .map(|j| {
-            js.name
+            names
                 .iter()
                 .position(|n| n == j)
                 .ok_or_else(|| err(format!("joint {j:?} is not in the message")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let n = js.name.len();
+    let n = names.len();
     Ok(JointMap {
         index,
-        names: js.name.clone(),
-        velocity: js.velocity.len() == n && n > 0,
-        effort: js.effort.len() == n && n > 0,
+        names: names.to_vec(),
+        velocity: velocities == n && n > 0,
+        effort: efforts == n && n > 0,
     })
 }
