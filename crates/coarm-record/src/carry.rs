@@ -102,6 +102,10 @@ pub struct RecordedCarry<'s> {
     /// The motion source.
     pub motion: MotionSource,
     pose_lane: Option<usize>,
+    /// Per arm, its tool pose and motion from its joint states at this tick (scratch).
+    tool_motion: Vec<Option<(Isometry3<f64>, BodyMotion)>>,
+    /// Per arm, the object pose and tool motion it implies (scratch).
+    implied: Vec<(Isometry3<f64>, BodyMotion)>,
     /// The last tick evaluated.
     pub current: CarryTick,
 }
@@ -193,6 +197,8 @@ impl<'s> RecordedCarry<'s> {
         };
         Ok(RecordedCarry {
             scene,
+            tool_motion: Vec::with_capacity(arms.len()),
+            implied: Vec::with_capacity(arms.len()),
             arms,
             inputs,
             motion,
@@ -207,7 +213,8 @@ impl<'s> RecordedCarry<'s> {
         let c = &mut self.current;
         c.tick = tick;
         // Joint states and the tool kinematics they give.
-        let mut tool_motion = Vec::with_capacity(self.arms.len());
+        let tool_motion = &mut self.tool_motion;
+        tool_motion.clear();
         for (arm, out) in self.arms.iter_mut().zip(&mut c.arms) {
             let Some(lane) = arm.joint_lane else {
                 tool_motion.push(None);
@@ -229,17 +236,14 @@ impl<'s> RecordedCarry<'s> {
                 None => return Ok(false),
             },
             MotionSource::Kinematics => {
-                let implied: Vec<(Isometry3<f64>, BodyMotion)> = self
-                    .arms
-                    .iter()
-                    .zip(&tool_motion)
-                    .map(|(arm, m)| {
+                self.implied.clear();
+                self.implied
+                    .extend(self.arms.iter().zip(tool_motion.iter()).map(|(arm, m)| {
                         let (tool, motion) = m.expect("kinematics reads every arm's joints");
                         let object = tool * arm.rig.tool_offset * grasp_local(&arm.grasp).inverse();
                         (object, motion)
-                    })
-                    .collect();
-                let (state, spread) = mean_object(tick.t, &implied);
+                    }));
+                let (state, spread) = mean_object(tick.t, &self.implied);
                 c.spread = Some(spread);
                 state
             }
@@ -256,7 +260,7 @@ impl<'s> RecordedCarry<'s> {
             angular_velocity: c.object.angular_velocity,
             angular_acceleration: c.object.angular_acceleration,
         };
-        for ((arm, out), own) in self.arms.iter().zip(&mut c.arms).zip(&tool_motion) {
+        for ((arm, out), own) in self.arms.iter().zip(&mut c.arms).zip(tool_motion.iter()) {
             let (tool, body) = match (&self.motion, own) {
                 (MotionSource::Kinematics, Some((tool, motion))) => (*tool, *motion),
                 _ => (
