@@ -353,14 +353,14 @@ fn feed(resampler: &mut Resampler, lane: &mut Lane, k: usize, s: Stamped) {
         Some((n, false, _)) => sg.set_columns(0..n),
         None => sg.set_columns(0..7),
     }
+    let mut out = sg.take_spare();
     let Some(d) = sg.push(s) else {
         return;
     };
-    let raw = d.sample.v;
-    let v = match layout {
+    let raw = &d.sample.v;
+    match layout {
         Some((n, velocity, effort)) => {
             // Recorded layout: q, q̇ (if recorded), effort (if recorded).
-            let mut out = Vec::with_capacity(4 * n);
             out.extend_from_slice(&raw[..n]);
             if velocity {
                 out.extend_from_slice(&raw[n..2 * n]);
@@ -375,16 +375,15 @@ fn feed(resampler: &mut Resampler, lane: &mut Lane, k: usize, s: Stamped) {
             } else {
                 out.extend(std::iter::repeat_n(f64::NAN, n));
             }
-            out
         }
         None => {
-            let mut out = raw;
+            out.extend_from_slice(raw);
             out.extend_from_slice(&d.first);
             out.extend_from_slice(&d.second);
-            out
         }
-    };
-    resampler.push(k, Stamped { t: d.sample.t, v });
+    }
+    let t = d.sample.t;
+    resampler.push(k, Stamped { t, v: out });
 }
 
 /// One message → its stamp (ns) and values; `None` for a TF message without the frame.

@@ -26,6 +26,10 @@ pub struct SavitzkyGolay {
     offsets: Vec<i64>,
     /// Weights of the first and second derivative, one per window sample.
     weights: (DVector<f64>, DVector<f64>),
+    /// The last fit (its buffers reused from sample to sample).
+    out: Derivatives,
+    /// A sample buffer the window gave up, for the next sample pushed.
+    spare: Option<Vec<f64>>,
 }
 
 /// The fit at one sample: its stamp and values, and the first and second derivatives
@@ -51,6 +55,15 @@ impl SavitzkyGolay {
             columns: 0..usize::MAX,
             offsets: Vec::new(),
             weights: (DVector::zeros(0), DVector::zeros(0)),
+            out: Derivatives {
+                sample: Stamped {
+                    t: 0,
+                    v: Vec::new(),
+                },
+                first: Vec::new(),
+                second: Vec::new(),
+            },
+            spare: None,
         })
     }
 
@@ -62,15 +75,28 @@ impl SavitzkyGolay {
 
     /// Takes the next sample (stamps increasing); gives the fit at the sample `half`
     /// places back once the window is full.
-    pub fn push(&mut self, sample: Stamped) -> Option<Derivatives> {
-        if self.window.len() == 2 * self.half + 1 {
-            self.window.pop_front();
+    pub fn push(&mut self, sample: Stamped) -> Option<&Derivatives> {
+        if self.window.len() == 2 * self.half + 1
+            && let Some(old) = self.window.pop_front()
+        {
+            self.spare = Some(old.v);
         }
         self.window.push_back(sample);
-        (self.window.len() == 2 * self.half + 1).then(|| self.fit())
+        if self.window.len() < 2 * self.half + 1 {
+            return None;
+        }
+        self.fit();
+        Some(&self.out)
     }
 
-    fn fit(&mut self) -> Derivatives {
+    /// A buffer for the next sample's values: one the window gave up, or a new one.
+    pub fn take_spare(&mut self) -> Vec<f64> {
+        let mut v = self.spare.take().unwrap_or_default();
+        v.clear();
+        v
+    }
+
+    fn fit(&mut self) {
         let t_centre = self.window[self.half].t;
         let same = self.offsets.len() == self.window.len()
             && self
@@ -87,20 +113,25 @@ impl SavitzkyGolay {
         let (w1, w2) = &self.weights;
         let centre = &self.window[self.half];
         let columns = self.columns.start.min(centre.v.len())..self.columns.end.min(centre.v.len());
-        let mut first = vec![0.0; columns.len()];
-        let mut second = vec![0.0; columns.len()];
+        let out = &mut self.out;
+        out.first.clear();
+        out.first.resize(columns.len(), 0.0);
+        out.second.clear();
+        out.second.resize(columns.len(), 0.0);
         for (i, s) in self.window.iter().enumerate() {
             let (a, b) = (w1[i], w2[i]);
-            for ((d1, d2), y) in first.iter_mut().zip(&mut second).zip(&s.v[columns.clone()]) {
+            for ((d1, d2), y) in out
+                .first
+                .iter_mut()
+                .zip(&mut out.second)
+                .zip(&s.v[columns.clone()])
+            {
                 *d1 += a * y;
                 *d2 += b * y;
             }
         }
-        Derivatives {
-            sample: centre.clone(),
-            first,
-            second,
-        }
+        out.sample.t = centre.t;
+        out.sample.v.clone_from(&centre.v);
     }
 
     /// The weights that give the fit's first and second derivatives at the centre.
