@@ -5,7 +5,7 @@
 //! falls outside a topic's samples, or between two samples further apart than the gap
 //! bound, is not evaluated and the gap is reported.
 
-use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::collections::{BTreeSet, VecDeque};
 
 /// A sample of one topic: stamp (ns since the Unix epoch) and values.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,7 +22,8 @@ pub struct Stamped {
 #[derive(Debug, Clone)]
 pub struct Reorder {
     window: i64,
-    held: BTreeMap<i64, Vec<f64>>,
+    /// Held samples, sorted by stamp (in-order arrivals append at the back).
+    held: VecDeque<Stamped>,
     newest: i64,
     last_out: i64,
     /// Samples whose stamp repeated an earlier one.
@@ -38,7 +39,7 @@ impl Reorder {
     pub fn new(window: i64) -> Self {
         Reorder {
             window: window.max(0),
-            held: BTreeMap::new(),
+            held: VecDeque::new(),
             newest: i64::MIN,
             last_out: i64::MIN,
             duplicates: 0,
@@ -49,7 +50,7 @@ impl Reorder {
 
     /// Takes one sample and hands `out` every sample now older than the window.
     pub fn push(&mut self, t: i64, v: Vec<f64>, out: &mut impl FnMut(Stamped)) {
-        if t == self.last_out || self.held.contains_key(&t) {
+        if t == self.last_out {
             self.duplicates += 1;
             return;
         }
@@ -57,29 +58,35 @@ impl Reorder {
             self.late += 1;
             return;
         }
-        self.held.insert(t, v);
+        match self.held.back() {
+            Some(last) if last.t >= t => match self.held.binary_search_by_key(&t, |s| s.t) {
+                Ok(_) => {
+                    self.duplicates += 1;
+                    return;
+                }
+                Err(at) => self.held.insert(at, Stamped { t, v }),
+            },
+            _ => self.held.push_back(Stamped { t, v }),
+        }
         self.newest = self.newest.max(t);
         let keep_from = self.newest.saturating_sub(self.window);
-        while let Some(entry) = self.held.first_entry() {
-            if *entry.key() >= keep_from {
-                break;
-            }
-            let (t, v) = entry.remove_entry();
-            self.emit(t, v, out);
+        while self.held.front().is_some_and(|s| s.t < keep_from) {
+            let s = self.held.pop_front().expect("a front sample");
+            self.emit(s, out);
         }
     }
 
     /// Hands `out` every sample still held (end of the recording).
     pub fn flush(&mut self, out: &mut impl FnMut(Stamped)) {
-        while let Some((t, v)) = self.held.pop_first() {
-            self.emit(t, v, out);
+        while let Some(s) = self.held.pop_front() {
+            self.emit(s, out);
         }
     }
 
-    fn emit(&mut self, t: i64, v: Vec<f64>, out: &mut impl FnMut(Stamped)) {
-        self.last_out = t;
+    fn emit(&mut self, s: Stamped, out: &mut impl FnMut(Stamped)) {
+        self.last_out = s.t;
         self.released += 1;
-        out(Stamped { t, v });
+        out(s);
     }
 }
 

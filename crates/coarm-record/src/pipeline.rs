@@ -221,14 +221,15 @@ pub fn run_pass(
         // Owned here, so that an analysis error drops it and frees a blocked reader.
         let rx = rx;
         let mut go_on = true;
+        let mut released = Vec::new();
         for batch in &rx {
             for d in batch {
                 let epoch = *epoch.get_or_insert(d.stamp);
                 let lane = &mut lanes[d.lane];
                 lane.layout = d.layout.or(lane.layout);
-                let mut out = Vec::new();
-                lane.reorder.push(d.stamp, d.values, &mut |s| out.push(s));
-                for s in out {
+                lane.reorder
+                    .push(d.stamp, d.values, &mut |s| released.push(s));
+                for s in released.drain(..) {
                     feed(&mut resampler, lane, d.lane, s);
                 }
                 go_on = drain(&mut resampler, &mut ticks, epoch)?;
