@@ -9,8 +9,9 @@ use crate::pipeline::{PassOptions, PassReport, run_pass};
 use crate::sensor::reading_at_rest;
 use coarm_scene::{Scene, SensorBias};
 use coarm_stick::{
-    ArmInternal, ArmWrench, ErhartHirche, Grasp, GraspPair, ObjectMotion, RigidObject, StickError,
-    Wrench, allocate_into, grasp_pairs, internal_force_into, virtual_linkage_internal_into,
+    ArmInternal, ArmWrench, ErhartHirche, Grasp, GraspPair, InternalNorms, ObjectMotion,
+    RigidObject, StickError, Wrench, allocate_into, grasp_pairs, internal_force_into,
+    virtual_linkage_internal_into,
 };
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -61,6 +62,16 @@ pub struct InternalValue {
     /// compresses); `None` for the definitions without one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub largest_squeeze: Option<f64>,
+}
+
+impl From<InternalNorms> for InternalValue {
+    fn from(n: InternalNorms) -> Self {
+        InternalValue {
+            force: n.force,
+            moment: n.moment,
+            largest_squeeze: None,
+        }
+    }
 }
 
 /// The definitions of the internal force `coarm internal` offers.
@@ -114,11 +125,7 @@ impl InternalDefinition for VirtualStickInternal {
             x.measured,
             &mut self.arms,
         )?;
-        Ok(InternalValue {
-            force: n.force,
-            moment: n.moment,
-            largest_squeeze: None,
-        })
+        Ok(n.into())
     }
 }
 
@@ -192,11 +199,7 @@ impl InternalDefinition for ErhartHircheDefinition {
             x.measured_world,
             &mut self.arms,
         )?;
-        Ok(InternalValue {
-            force: n.force,
-            moment: n.moment,
-            largest_squeeze: None,
-        })
+        Ok(n.into())
     }
     fn arm_wrenches(&self) -> &[Wrench] {
         &self.arms

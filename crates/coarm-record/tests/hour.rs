@@ -1,10 +1,12 @@
 //! One timed hour of a recorded carry (three wrist sensors and three joint-state topics
 //! at 1 kHz: 21.6 million messages), generated here and analysed in one pass. Run in
-//! release, by hand: `cargo test --release -p coarm-record --test hour -- --ignored --nocapture`.
+//! release, by hand: `cargo test --release -p coarm-record --test hour -- --ignored --nocapture`
+//! (`COARM_HOUR_SECONDS` for a shorter run; `COARM_HOUR_KEEP=1` keeps the scene and the
+//! recording, for timing `coarm internal` on them under `/usr/bin/time -v`).
 
 use coarm_record::carry::MotionSource;
 use coarm_record::internal::{
-    InternalDefinition, InternalOptions, VirtualStickInternal, analyse_internal,
+    Definition, InternalDefinition, InternalOptions, VirtualStickInternal, analyse_internal,
 };
 use coarm_record::pipeline::PassOptions;
 use std::time::Instant;
@@ -61,8 +63,11 @@ fn an_hour_of_three_arms_at_one_kilohertz() {
         pass: PassOptions::default(),
         motion: MotionSource::Kinematics,
     };
-    let mut definitions: Vec<Box<dyn InternalDefinition>> =
-        vec![Box::new(VirtualStickInternal::default())];
+    // What `coarm internal` computes by default: all three definitions.
+    let mut definitions: Vec<Box<dyn InternalDefinition>> = Definition::ALL
+        .iter()
+        .map(|d| d.build(scene.arms.len()))
+        .collect();
     let start = Instant::now();
     let cpu = cpu_seconds();
     let report = analyse_internal(
@@ -83,6 +88,10 @@ fn an_hour_of_three_arms_at_one_kilohertz() {
         peak_rss_kb()
     );
     assert!(report.samples as f64 > 0.99 * seconds * 1000.0);
+    if std::env::var_os("COARM_HOUR_KEEP").is_some() {
+        println!("kept {} and {}", scene_path.display(), recording.display());
+        let _ = dir.keep();
+    }
 }
 
 /// An analysis that fails at its first tick returns that error at once, with the
