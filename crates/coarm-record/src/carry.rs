@@ -315,11 +315,15 @@ fn tool_kinematics(
         .frame_jacobian(&mut arm.data, q, arm.rig.tool, &mut arm.jac)
         .map_err(eval)?;
     let tool = arm.data.frame_pose(arm.rig.tool).map_err(eval)?;
-    let twist: Vector6<f64> = &arm.jac * &out.qd;
     let bias = model
         .frame_bias_acceleration(&mut arm.data, q, qd, arm.rig.tool)
         .map_err(eval)?;
-    let accel: Vector6<f64> = &arm.jac * &out.qdd + bias;
+    // J q̇ and J q̈ + J̇q̇, column by column on the fixed 6-row columns.
+    let (mut twist, mut accel) = (Vector6::zeros(), bias);
+    for ((column, qd_j), qdd_j) in arm.jac.column_iter().zip(qd).zip(out.qdd.iter()) {
+        twist += column * *qd_j;
+        accel += column * *qdd_j;
+    }
     let motion = BodyMotion {
         point: tool.translation.vector,
         velocity: twist.fixed_rows::<3>(0).into(),

@@ -350,9 +350,9 @@ fn feed(resampler: &mut Resampler, lane: &mut Lane, k: usize, s: Stamped) {
     // Joint states: differentiate q̇ once when recorded, else q twice; poses: all 7 values.
     let layout = lane.layout;
     match layout {
-        Some((n, true, _)) => sg.set_columns(n..2 * n),
-        Some((n, false, _)) => sg.set_columns(0..n),
-        None => sg.set_columns(0..7),
+        Some((n, true, _)) => sg.set_columns(n..2 * n, false),
+        Some((n, false, _)) => sg.set_columns(0..n, true),
+        None => sg.set_columns(0..7, true),
     }
     let mut out = sg.take_spare();
     let Some(d) = sg.push(s) else {

@@ -21,6 +21,8 @@ pub struct SavitzkyGolay {
     window: VecDeque<Stamped>,
     /// The values differentiated (the others pass through in the centre sample).
     columns: std::ops::Range<usize>,
+    /// Whether the second derivative is wanted (else [`Derivatives::second`] stays empty).
+    second: bool,
     /// The stamps' offsets from the centre (ns) the weights below were made for:
     /// evenly spaced stamps reuse them from window to window.
     offsets: Vec<i64>,
@@ -53,6 +55,7 @@ impl SavitzkyGolay {
             order,
             window: VecDeque::with_capacity(2 * half + 1),
             columns: 0..usize::MAX,
+            second: true,
             offsets: Vec::new(),
             weights: (DVector::zeros(0), DVector::zeros(0)),
             out: Derivatives {
@@ -68,9 +71,11 @@ impl SavitzkyGolay {
     }
 
     /// Differentiates only the values `columns` of each sample (default: all); the
-    /// derivatives are then indexed from the range's start.
-    pub fn set_columns(&mut self, columns: std::ops::Range<usize>) {
+    /// derivatives are then indexed from the range's start. Without `second`, only the
+    /// first derivative is computed.
+    pub fn set_columns(&mut self, columns: std::ops::Range<usize>, second: bool) {
         self.columns = columns;
+        self.second = second;
     }
 
     /// Takes the next sample (stamps increasing); gives the fit at the sample `half`
@@ -117,17 +122,19 @@ impl SavitzkyGolay {
         out.first.clear();
         out.first.resize(columns.len(), 0.0);
         out.second.clear();
-        out.second.resize(columns.len(), 0.0);
         for (i, s) in self.window.iter().enumerate() {
-            let (a, b) = (w1[i], w2[i]);
-            for ((d1, d2), y) in out
-                .first
-                .iter_mut()
-                .zip(&mut out.second)
-                .zip(&s.v[columns.clone()])
-            {
+            let a = w1[i];
+            for (d1, y) in out.first.iter_mut().zip(&s.v[columns.clone()]) {
                 *d1 += a * y;
-                *d2 += b * y;
+            }
+        }
+        if self.second {
+            out.second.resize(columns.len(), 0.0);
+            for (i, s) in self.window.iter().enumerate() {
+                let b = w2[i];
+                for (d2, y) in out.second.iter_mut().zip(&s.v[columns.clone()]) {
+                    *d2 += b * y;
+                }
             }
         }
         out.sample.t = centre.t;
