@@ -36,16 +36,6 @@ fn internal(args: &[&str]) -> Output {
     common::coarm(&[&["internal"], args].concat())
 }
 
-fn ok_json(out: &Output) -> Value {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
 /// Exit 2, nothing on stdout; the message on stderr.
 fn refused(out: &Output) -> String {
     assert_eq!(out.status.code(), Some(2), "{out:?}");
@@ -55,12 +45,7 @@ fn refused(out: &Output) -> String {
 
 /// The summary of one definition in `--json`.
 fn definition<'a>(report: &'a Value, name: &str) -> &'a Value {
-    report["definitions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|d| d["name"] == name)
-        .unwrap_or_else(|| panic!("no {name} in {report}"))
+    common::named(&report["definitions"], name)
 }
 
 fn num(v: &Value) -> f64 {
@@ -69,7 +54,7 @@ fn num(v: &Value) -> f64 {
 
 #[test]
 fn a_carry_recorded_from_the_virtual_stick_has_no_eq9_internal_force() {
-    let report = ok_json(&internal(&[
+    let report = common::json_ok(&internal(&[
         &data("stick_carry.mcap"),
         "--scene",
         &data("two_arm.toml"),
@@ -101,7 +86,7 @@ fn the_squeeze_recording_gives_back_the_scripts_squeeze() {
             && line.contains(&format!("RMS {squeeze:.4} N;")),
         "{line}"
     );
-    let report = ok_json(&internal(&[
+    let report = common::json_ok(&internal(&[
         &data("squeeze.mcap"),
         "--scene",
         &data("two_arm.toml"),
@@ -273,7 +258,7 @@ fn an_arm_reading_the_scripts_slip_shows_half_of_it_as_the_spread() {
     // The right gantry's x reads the script's slip too far; the mean of two arms' object
     // poses lies half-way, so each arm is slip / 2 from it (the bar only translates by it).
     let slip: f64 = script_number("write(\"gantry_slip.mcap\", gantry_carry(slip=");
-    let report = ok_json(&internal(&[
+    let report = common::json_ok(&internal(&[
         &data("gantry_slip.mcap"),
         "--scene",
         &data("gantry_pair.toml"),

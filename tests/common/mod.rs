@@ -75,3 +75,23 @@ pub fn with_puma560(scene: &Path, urdf: &Path, dir: &Path, name: &str) -> PathBu
     std::fs::write(&path, text.replacen(&shipped, urdf.to_str().unwrap(), 1)).unwrap();
     path
 }
+
+/// The JSON on stdout of a run that must have exited 0 (stderr shown otherwise).
+pub fn json_ok(out: &Output) -> serde_json::Value {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The element of the JSON array `list` whose `name` is `name`.
+pub fn named<'a>(list: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    list.as_array()
+        .unwrap_or_else(|| panic!("{list} is not an array"))
+        .iter()
+        .find(|e| e["name"] == name)
+        .unwrap_or_else(|| panic!("no {name} in {list}"))
+}
