@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ROOT, coarm, variant};
+use common::{coarm, variant};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -45,33 +45,6 @@ fn edge(scene_at: impl Fn(&Path, f64) -> PathBuf, inside: f64, outside: f64, bin
         binding["joint"].as_str().unwrap()
     );
     assert!(text.contains(&named), "expected {named:?} in:\n{text}");
-}
-
-/// The scene at `path` rewritten to use copies of its robots without drive data
-/// (`<transmission>` and `<dynamics>` removed): rigid-body arms, for which the uniform
-/// time scaling is exact. With drives, viscous friction scales as 1/κ and Coulomb
-/// friction not at all, which the A + B/κ² form only approximates (`coarm limits` says so).
-fn rigid(path: PathBuf) -> PathBuf {
-    let dir = path.parent().unwrap().join("rigid_robots");
-    std::fs::create_dir_all(&dir).unwrap();
-    for name in ["puma560", "puma760", "adept_one"] {
-        let mut text = std::fs::read_to_string(format!("{ROOT}/robots/{name}.urdf")).unwrap();
-        for (open, close) in [
-            ("<transmission ", "</transmission>"),
-            ("<dynamics damping=", "/>"),
-        ] {
-            while let Some(a) = text.find(open) {
-                let b = a + text[a..].find(close).unwrap() + close.len();
-                text.replace_range(a..b, "");
-            }
-        }
-        std::fs::write(dir.join(format!("{name}.urdf")), text).unwrap();
-    }
-    let scene = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace(&format!("{ROOT}/robots/"), &format!("{}/", dir.display()));
-    std::fs::write(&path, scene).unwrap();
-    path
 }
 
 fn f(v: &Value) -> f64 {
@@ -162,10 +135,8 @@ fn box_slowed(dir: &Path, kappa: f64, xi: &[f64]) -> PathBuf {
 }
 
 #[test]
-fn the_fastest_uniform_timing_of_the_rigid_heavy_box_is_the_edge_of_feasibility() {
-    let home = tempfile::tempdir().unwrap();
-    let nominal = rigid(variant(home.path(), "puma_pair_heavy_box", &[]));
-    let r = limits(nominal.to_str().unwrap());
+fn the_fastest_uniform_timing_of_the_heavy_box_is_the_edge_of_feasibility() {
+    let r = limits(&common::scene("puma_pair_heavy_box"));
     let xi: Vec<f64> = r["scene_xi"]["xi"]
         .as_array()
         .unwrap()
@@ -176,15 +147,13 @@ fn the_fastest_uniform_timing_of_the_rigid_heavy_box_is_the_edge_of_feasibility(
     let kappa = f(&u["factor"]);
     assert!((f(&u["duration"]) - 3.5 * kappa).abs() < 1e-9);
     let b = &u["binding"];
-    let slowed = |dir: &Path, k: f64| rigid(box_slowed(dir, k, &xi));
+    let slowed = |dir: &Path, k: f64| box_slowed(dir, k, &xi);
     edge(slowed, 1.001 * kappa, 0.999 * kappa, b);
 }
 
 #[test]
-fn the_fastest_uniform_timing_of_the_rigid_board_is_the_edge_of_feasibility() {
-    let home = tempfile::tempdir().unwrap();
-    let nominal = rigid(variant(home.path(), "wang1997_board", &[]));
-    let r = limits(nominal.to_str().unwrap());
+fn the_fastest_uniform_timing_of_the_board_is_the_edge_of_feasibility() {
+    let r = limits(&common::scene("wang1997_board"));
     let u = &r["scene_xi"]["uniform"];
     let kappa = f(&u["factor"]);
     let b = &u["binding"];
@@ -204,13 +173,39 @@ fn the_fastest_uniform_timing_of_the_rigid_board_is_the_edge_of_feasibility() {
     let original = "segments = [\n  { from = 0.0,  to = 0.64, linear = [0.0, 0.0,  0.063] },\n  { from = 0.64, to = 2.56, linear = [0.0, 0.0,  0.0] },\n  { from = 2.56, to = 3.2,  linear = [0.0, 0.0, -0.063] },\n]";
     let slowed = |dir: &Path, k: f64| {
         let (dt, seg) = (format!("dt = {}", 0.01 * k), segments(k));
-        rigid(variant(
+        variant(
             dir,
             "wang1997_board",
             &[("dt = 0.01", &dt), (original, &seg)],
-        ))
+        )
     };
     edge(slowed, 1.001 * kappa, 0.999 * kappa, b);
+}
+
+/// The fastest uniform duration is a property of the path, not of its timing: the heavy
+/// box with every time × 0.9 gives the same one (drive friction scaled exactly).
+#[test]
+fn the_fastest_uniform_duration_does_not_depend_on_the_nominal_timing() {
+    let nominal = limits(&common::scene("puma_pair_heavy_box"));
+    let xi: Vec<f64> = nominal["scene_xi"]["xi"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let faster = limits(box_slowed(dir.path(), 0.9, &xi).to_str().unwrap());
+    let (a, b) = (
+        f(&nominal["scene_xi"]["uniform"]["duration"]),
+        f(&faster["scene_xi"]["uniform"]["duration"]),
+    );
+    assert!((a - b).abs() < 1e-6 * a, "{a} s vs {b} s");
+    assert!(
+        (f(&faster["scene_xi"]["uniform"]["factor"]) * 0.9
+            - f(&nominal["scene_xi"]["uniform"]["factor"]))
+        .abs()
+            < 1e-6
+    );
 }
 
 #[test]

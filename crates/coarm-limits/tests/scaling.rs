@@ -3,12 +3,17 @@
 
 use coarm_limits::Bound;
 use coarm_limits::scaling::{
-    AffineTorques, JointRates, ScalingError, ScalingLimit, TorqueBinding, fastest_scaling,
-    heaviest_best, heaviest_fixed,
+    AffineTorques, JointRates, ScalingError, ScalingLimit, SpeedTorques, TorqueBinding,
+    fastest_scaling, heaviest_best, heaviest_fixed,
 };
 use proptest::prelude::*;
 
 /// Every `|base + λ·slope| ≤ limit` of one arm, directly.
+/// The torques as functions of the speed factor, without viscous friction.
+fn speed(arms: &[AffineTorques]) -> Vec<SpeedTorques> {
+    arms.iter().map(SpeedTorques::without_viscous).collect()
+}
+
 fn holds(arm: &AffineTorques, lambda: f64) -> bool {
     (0..arm.samples())
         .all(|t| (0..arm.joints()).all(|j| arm.torque(t, j, lambda).abs() <= arm.limit(j)))
@@ -142,7 +147,7 @@ proptest! {
             })
         };
         let ok = |u: f64| arms.iter().all(|a| holds(a, u)) && rate_ok(u);
-        let s = fastest_scaling(&arms, &rates).unwrap();
+        let s = fastest_scaling(&speed(&arms), &rates).unwrap();
         let brute = bisect(ok, 1e8);
         if s.is_unbounded() {
             prop_assert_eq!(brute, 1e8);
@@ -201,7 +206,7 @@ fn no_limit_where_the_object_never_loads_a_joint() {
 #[test]
 fn nothing_scales_means_unbounded_speed_up() {
     let static_only = one(vec![1.0, 2.0], vec![0.0, 0.0], 5.0);
-    let s = fastest_scaling(&[static_only], &[]).unwrap();
+    let s = fastest_scaling(&speed(&[static_only]), &[]).unwrap();
     assert!(s.is_unbounded());
     assert_eq!((s.kappa_min, s.limited_by), (0.0, None));
 }
@@ -211,7 +216,7 @@ fn static_overload_no_speed_helps() {
     // Gravity 6 against a limit 5 at a sample at rest (B = 0).
     let arm = one(vec![1.0, 6.0], vec![1.0, 0.0], 5.0);
     assert_eq!(
-        fastest_scaling(&[arm], &[]),
+        fastest_scaling(&speed(&[arm]), &[]),
         Err(ScalingError::OverLimitWhateverTheScale {
             arm: 0,
             sample: 1,
@@ -226,20 +231,20 @@ fn static_overload_no_speed_helps() {
 fn dynamic_torque_that_helps_gives_a_slowest_duration() {
     // Gravity 6 over the limit 5, but the inertial torque −2u opposes it: u ∈ [0.5, 5.5].
     let arm = one(vec![6.0], vec![-2.0], 5.0);
-    let s = fastest_scaling(std::slice::from_ref(&arm), &[]).unwrap();
+    let s = fastest_scaling(&speed(std::slice::from_ref(&arm)), &[]).unwrap();
     assert!((s.u_min - 0.5).abs() < 1e-15 && (s.u_max - 5.5).abs() < 1e-15);
     assert!((s.kappa_max - 2f64.sqrt()).abs() < 1e-12);
     assert_eq!(s.min_by.unwrap().bound, Bound::Upper);
     // Combined with a rate limit that forbids u ≥ 0.25: nothing works.
     let rates = JointRates::new(1, vec![2.0], vec![1.0]).unwrap();
     assert!(matches!(
-        fastest_scaling(&[arm], &[rates]),
+        fastest_scaling(&speed(&[arm]), &[rates]),
         Err(ScalingError::NoCommonScale { .. })
     ));
     // A torque already at its limit that grows with u: only u = 0.
     let stuck = one(vec![5.0], vec![1.0], 5.0);
     assert!(matches!(
-        fastest_scaling(&[stuck], &[]),
+        fastest_scaling(&speed(&[stuck]), &[]),
         Err(ScalingError::NoFiniteDuration { .. })
     ));
 }
@@ -277,7 +282,7 @@ fn bad_input_is_named() {
     ));
     let rates = JointRates::new(1, vec![1.0, 2.0], vec![1.0]).unwrap();
     assert!(matches!(
-        fastest_scaling(&[arm], &[rates]),
+        fastest_scaling(&speed(&[arm]), &[rates]),
         Err(ScalingError::RateCount {
             arm: 0,
             expected: 1,
@@ -338,7 +343,7 @@ mod best_shares {
 
     fn u_fixed(arms: &[SharedTorques], xi: &[f64]) -> f64 {
         let torques: Vec<AffineTorques> = arms.iter().zip(xi).map(|(a, x)| fixed(a, *x)).collect();
-        fastest_scaling(&torques, &[]).unwrap().u_max
+        fastest_scaling(&speed(&torques), &[]).unwrap().u_max
     }
 
     proptest! {
@@ -370,7 +375,7 @@ mod best_shares {
         )
         .unwrap();
         let r = fastest_scaling_best_shares(std::slice::from_ref(&arm), &[], 1e-13).unwrap();
-        let closed = fastest_scaling(&[fixed(&arm, 1.0)], &[]).unwrap();
+        let closed = fastest_scaling(&speed(&[fixed(&arm, 1.0)]), &[]).unwrap();
         assert!((r.u_max - closed.u_max).abs() <= 1e-12 * closed.u_max);
         assert_eq!(r.xi, vec![1.0]);
         // A rate limit below that: it sets u exactly.
@@ -395,4 +400,61 @@ mod best_shares {
             Err(ScalingError::UnboundedSpeedUp)
         );
     }
+}
+
+/// `|F + D·v + B·v²| ≤ τmax` written out for every sample of an arm.
+fn speed_holds(arm: &SpeedTorques, v: f64) -> bool {
+    (0..arm.samples()).all(|t| (0..arm.joints()).all(|j| arm.torque(t, j, v).abs() <= arm.limit(j)))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// With viscous friction the admissible speed factors are a union of intervals; at
+    /// every point of a fine grid of v, membership agrees with the torques evaluated
+    /// directly (away from a 1e-9 neighbourhood of the interval ends), and the fastest
+    /// factor is the largest feasible grid point to the grid's resolution.
+    #[test]
+    fn the_speed_set_is_where_every_quadratic_torque_holds(
+        values in prop::collection::vec((-3.0..3.0f64, -2.0..2.0f64, -2.0..2.0f64), 1..6),
+        limit in 1.0..4.0f64,
+    ) {
+        let fixed: Vec<f64> = values.iter().map(|v| v.0).collect();
+        let viscous: Vec<f64> = values.iter().map(|v| v.1).collect();
+        let dynamic: Vec<f64> = values.iter().map(|v| v.2).collect();
+        let arm = SpeedTorques::new(1, fixed, viscous, dynamic, vec![limit]).unwrap();
+        let Ok(set) = arm.admissible(0) else {
+            prop_assert!(values.iter().any(|v| v.1 == 0.0 && v.2 == 0.0 && v.0.abs() > limit));
+            return Ok(());
+        };
+        let near_end = |v: f64| set.intervals.iter().any(|i| (i.lo - v).abs() < 1e-9 || (i.hi - v).abs() < 1e-9);
+        for k in 0..=4000 {
+            let v = k as f64 * 1e-3;
+            if !near_end(v) {
+                prop_assert_eq!(set.contains(v), speed_holds(&arm, v), "v = {}", v);
+            }
+        }
+        for w in set.intervals.windows(2) {
+            prop_assert!(w[0].hi < w[1].lo);
+        }
+        if let Ok(s) = fastest_scaling(std::slice::from_ref(&arm), &[]) {
+            let v_max = 1.0 / s.kappa_min;
+            if v_max.is_finite() {
+                prop_assert!(speed_holds(&arm, v_max * (1.0 - 1e-9)));
+                prop_assert!(!speed_holds(&arm, v_max * (1.0 + 1e-6)));
+            }
+        }
+    }
+}
+
+/// Friction that opposes the motion with 3 + 1·v, inertia 1·v², limit 10: the largest
+/// v solves v² + v + 3 = 10, v = (−1 + √29)/2; the constant part alone is 3.
+#[test]
+fn viscous_and_coulomb_friction_give_the_root_of_the_quadratic() {
+    let arm = SpeedTorques::new(1, vec![3.0], vec![1.0], vec![1.0], vec![10.0]).unwrap();
+    let s = fastest_scaling(&[arm], &[]).unwrap();
+    let v = (29f64.sqrt() - 1.0) / 2.0;
+    assert!((1.0 / s.kappa_min - v).abs() < 1e-14);
+    assert!((s.u_max - v * v).abs() < 1e-13);
+    assert_eq!(s.intervals.len(), 1);
 }

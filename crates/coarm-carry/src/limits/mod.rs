@@ -8,28 +8,30 @@
 //! * `own_static` = ID(q, 0, 0) and `unit_static` = Jᵀ w_unit of the object at rest (gravity
 //!   only): what stays when the motion is slowed.
 //!
-//! Running the motion κ times slower divides q̇ by κ; q̈ = J⁺(A_grasp − J̇q̇) has
-//! A_grasp ∝ 1/κ² and J̇q̇ ∝ q̇² ∝ 1/κ², the Coriolis terms of ID are ∝ q̇² and the object's
-//! dynamic wrench (M·a, Iω̇ + ω×Iω) ∝ 1/κ². So with u = 1/κ² every torque is exactly
-//! `A + u·B`, `A = own_static + ξ·unit_static` and `B = τ − A` at the nominal speed
-//! ([`Sampled::fastest_fixed`], [`Sampled::fastest_best`]); the tests compare A + B/κ²
-//! with the pipeline run on [`coarm_scene::Trajectory::slowed`].
+//! Running the motion κ times slower multiplies q̇ by v = 1/κ; q̈ = J⁺(A_grasp − J̇q̇) has
+//! A_grasp ∝ v² and J̇q̇ ∝ q̇² ∝ v², the Coriolis terms of ID are ∝ q̇² and the object's
+//! dynamic wrench (M·a, Iω̇ + ω×Iω) ∝ v². The drives add armature·q̈ (∝ v²),
+//! damping·q̇ (∝ v) and friction·s(q̇, q̈) (s = sign q̇, or sign q̈ at rest: unchanged by
+//! a positive factor). So every torque is exactly
 //!
-//! Drive torques (armature·q̈ + damping·q̇ + friction·sign q̇, counted in `own`) are not
-//! all of that form: the armature's scales with u exactly, viscous friction with √u and
-//! Coulomb friction not at all. The uniform time scaling takes each at its nominal value
-//! times u — exact for rigid bodies and armature, an approximation for friction (it
-//! overstates friction when speeding up, u > 1, and understates it when slowing down).
-//! `coarm check` on the retimed scene is the exact test; the payload limits are exact
-//! with drives (drive torques do not depend on the object).
+//! `τ(v) = (A + C) + D·v + B·v²`,
+//!
+//! `A = own_static + ξ·unit_static` (the object held still at the same pose), `C` the
+//! Coulomb part and `D` the viscous part of the drive torque at the nominal speed, and
+//! `B = τ − A − C − D` ([`Sampled::speed_torques`]; `coarm_limits::scaling::SpeedTorques`
+//! solves `|τ(v)| ≤ τmax` as two quadratics in v). The tests compare this with the
+//! pipeline run on [`coarm_scene::Trajectory::slowed`], drives included. The payload
+//! limits are exact with drives too: drive torques do not depend on the object, so they
+//! sit in `own` and the torques stay affine in the mass factor.
 
 use crate::{CarryError, Rig, Run};
 use coarm_limits::Bound;
 use coarm_limits::scaling::{
     AffineTorques, BestScaling, BestShares, FixedShares, JointRates, ScalingError, ScalingLimit,
-    SharedTorques, TimeScaling, TorqueBinding, fastest_scaling, fastest_scaling_best_shares,
-    heaviest_best, heaviest_fixed,
+    SharedTorques, SpeedTorques, TimeScaling, TorqueBinding, fastest_scaling,
+    fastest_scaling_best_shares, heaviest_best, heaviest_fixed,
 };
+use coarm_robot::sliding_direction;
 use coarm_scene::{ObjectState, Scene};
 use nalgebra::Vector3;
 
@@ -59,6 +61,12 @@ pub struct ArmSeries {
     pub unit_static: Vec<f64>,
     /// q̇ at the nominal motion.
     pub rate: Vec<f64>,
+    /// The drives' Coulomb friction, friction·s(q̇, q̈), at the nominal motion (part of
+    /// `own`; it does not change with a uniform time scaling).
+    pub coulomb: Vec<f64>,
+    /// The drives' viscous friction, damping·q̇, at the nominal motion (part of `own`;
+    /// ∝ 1/κ under a time scaling by κ).
+    pub viscous: Vec<f64>,
 }
 
 /// The carry sampled for its limits.
@@ -129,6 +137,8 @@ impl Sampled {
                     own_static: Vec::new(),
                     unit_static: Vec::new(),
                     rate: Vec::new(),
+                    coulomb: Vec::new(),
+                    viscous: Vec::new(),
                 }
             })
             .collect();
@@ -138,9 +148,17 @@ impl Sampled {
         while let Some(sample) = moving.next_sample()? {
             times.push(sample.object.t);
             let rest = at_rest(&sample.object);
-            for (series, arm) in arms.iter_mut().zip(&sample.arms) {
+            for ((series, arm), rig) in arms.iter_mut().zip(&sample.arms).zip(rigs) {
                 let checked =
                     |limit: &[f64], k: usize, v: f64| if limit[k] > 0.0 { v } else { 0.0 };
+                for (k, drive) in rig.model.drives().iter().enumerate() {
+                    let (qd, qdd) = (arm.qd[k], arm.qdd[k]);
+                    let coulomb = drive.friction * sliding_direction(qd, qdd);
+                    series.coulomb.push(checked(&series.effort, k, coulomb));
+                    series
+                        .viscous
+                        .push(checked(&series.effort, k, drive.damping * qd));
+                }
                 for k in 0..series.joints.len() {
                     series.own.push(checked(&series.effort, k, arm.tau_own[k]));
                     series
@@ -200,18 +218,39 @@ impl Sampled {
             .collect()
     }
 
-    /// Per arm, the torques `A + u·B` at the sampled shares (u = 1/κ²).
-    pub fn speed_torques(&self) -> Result<Vec<AffineTorques>, ScalingError> {
+    /// The part of arm i's torques that a time scaling leaves: `A + C` at share ξ_i
+    /// (static load and Coulomb friction).
+    fn fixed_part(&self, arm: usize, xi: f64) -> Vec<f64> {
+        let a = &self.arms[arm];
+        self.static_part(arm, xi)
+            .iter()
+            .zip(&a.coulomb)
+            .map(|(s, c)| s + c)
+            .collect()
+    }
+
+    /// The part of arm i's torques ∝ v² at share ξ_i: `B = τ − (A + C) − D`.
+    fn dynamic_part(&self, arm: usize, xi: f64) -> Vec<f64> {
+        let a = &self.arms[arm];
+        let fixed = self.fixed_part(arm, xi);
+        let nominal = self.nominal(arm, xi);
+        (0..fixed.len())
+            .map(|k| nominal[k] - fixed[k] - a.viscous[k])
+            .collect()
+    }
+
+    /// Per arm, the torques `(A + C) + D·v + B·v²` at the sampled shares (v = 1/κ).
+    pub fn speed_torques(&self) -> Result<Vec<SpeedTorques>, ScalingError> {
         (0..self.arms.len())
             .map(|i| {
-                let a = self.static_part(i, self.xi[i]);
-                let b = self
-                    .nominal(i, self.xi[i])
-                    .iter()
-                    .zip(&a)
-                    .map(|(t, a)| t - a)
-                    .collect();
-                AffineTorques::new(self.arms[i].joints.len(), a, b, self.arms[i].effort.clone())
+                let a = &self.arms[i];
+                SpeedTorques::new(
+                    a.joints.len(),
+                    self.fixed_part(i, self.xi[i]),
+                    a.viscous.clone(),
+                    self.dynamic_part(i, self.xi[i]),
+                    a.effort.clone(),
+                )
             })
             .collect()
     }
@@ -244,14 +283,24 @@ impl Sampled {
             .arms
             .iter()
             .map(|a| {
-                let minus = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(x, y)| x - y).collect();
+                let minus = |x: &[f64], y: &[f64]| -> Vec<f64> {
+                    x.iter().zip(y).map(|(x, y)| x - y).collect()
+                };
+                let fixed: Vec<f64> = a
+                    .own_static
+                    .iter()
+                    .zip(&a.coulomb)
+                    .map(|(s, c)| s + c)
+                    .collect();
+                let dynamic = minus(&minus(&a.own, &fixed), &a.viscous);
                 SharedTorques::new(
                     a.effort.clone(),
-                    a.own_static.clone(),
-                    minus(&a.own, &a.own_static),
+                    fixed,
+                    dynamic,
                     a.unit_static.clone(),
                     minus(&a.unit, &a.unit_static),
-                )
+                )?
+                .with_viscous(a.viscous.clone())
             })
             .collect();
         fastest_scaling_best_shares(&arms?, &self.rates()?, BEST_SCALING_TOLERANCE)
@@ -262,15 +311,15 @@ impl Sampled {
     pub fn tightest(&self, xi: &[f64], u: f64) -> Option<Binding> {
         let mut best: Option<(f64, Binding)> = None;
         for (i, a) in self.arms.iter().enumerate() {
-            let fixed = self.static_part(i, xi[i]);
-            let moving = self.nominal(i, xi[i]);
+            let fixed = self.fixed_part(i, xi[i]);
+            let dynamic = self.dynamic_part(i, xi[i]);
             let n = a.joints.len();
-            for (k, (s, t)) in fixed.iter().zip(&moving).enumerate() {
+            for (k, (f, b)) in fixed.iter().zip(&dynamic).enumerate() {
                 let limit = a.effort[k % n];
                 if limit <= 0.0 {
                     continue;
                 }
-                let value = s + u * (t - s);
+                let value = f + u.sqrt() * a.viscous[k] + u * b;
                 let use_ = value.abs() / limit;
                 if best.as_ref().is_none_or(|(b, _)| use_ > *b) {
                     let bound = if value >= 0.0 {

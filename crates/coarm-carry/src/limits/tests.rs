@@ -7,18 +7,17 @@ fn scene(name: &str) -> Scene {
 }
 
 /// The pipeline run on the trajectory slowed by κ gives, at each scaled sample, the
-/// rigid-body torques A + B/κ² of the nominal samples: the split is exact (to IK
-/// tolerance) without drive friction, which scales as 1/κ (viscous) and 1 (Coulomb).
+/// torques (A + C) + D/κ + B/κ² of the nominal samples, drives included: the split is
+/// exact (to IK tolerance).
 fn slowed_torques_are_static_plus_dynamic_over_kappa_squared(name: &str) {
     let s = scene(name);
-    let rigs: Vec<crate::Rig> = crate::rigs(&s)
-        .unwrap()
-        .into_iter()
-        .map(|mut rig| {
-            rig.model = rig.model.without_drives();
-            rig
-        })
-        .collect();
+    let rigs = crate::rigs(&s).unwrap();
+    assert!(rigs.iter().any(|r| {
+        r.model
+            .drives()
+            .iter()
+            .any(|d| d.damping > 0.0 && d.friction > 0.0)
+    }));
     let xi = crate::xi::shares(&s, &rigs).unwrap().xi;
     let sampled = Sampled::gather(&s, &rigs, &xi, s.dt).unwrap();
     let split = sampled.speed_torques().unwrap();
@@ -34,7 +33,7 @@ fn slowed_torques_are_static_plus_dynamic_over_kappa_squared(name: &str) {
                     if sampled.arms[i].effort[j] == 0.0 {
                         continue;
                     }
-                    let predicted = split[i].torque(k, j, 1.0 / (kappa * kappa));
+                    let predicted = split[i].torque(k, j, 1.0 / kappa);
                     let scale = sampled.arms[i].effort[j];
                     worst = worst.max((arm.tau[j] - predicted).abs() / scale);
                 }
@@ -44,7 +43,7 @@ fn slowed_torques_are_static_plus_dynamic_over_kappa_squared(name: &str) {
         assert_eq!(k, sampled.times.len());
         assert!(
             worst < 1e-7,
-            "{name}, κ = {kappa}: |τ − (A + B/κ²)|/τmax up to {worst}"
+            "{name}, κ = {kappa}: |τ − (A + C + D/κ + B/κ²)|/τmax up to {worst}"
         );
     }
 }

@@ -128,6 +128,11 @@ impl AffineTorques {
         self.limit[joint]
     }
 
+    /// The `base` and `slope` series, `samples × joints` each.
+    pub fn series(&self) -> (&[f64], &[f64]) {
+        (&self.base, &self.slope)
+    }
+
     /// The range of λ ≥ 0 keeping every `|base + λ·slope| ≤ limit`: per joint and sample
     /// an interval (`slope > 0`: `λ ≤ (limit − base)/slope`, `λ ≥ (−limit − base)/slope`;
     /// mirrored for `slope < 0`), intersected. `arm` names this arm in bindings and errors.

@@ -7,13 +7,16 @@ use super::{JointRates, ScalingError};
 
 /// One arm's joint torques split two ways, by what the share multiplies and by what
 /// scales with u = 1/κ² (κ: duration factor): at share ξ and scale u,
-/// `τ = own_static + u·own_dynamic + ξ·(object_static + u·object_dynamic)`,
-/// each joint within `±limit`. Series are `samples × joints` values, sample by sample;
+/// `τ = own_static + √u·own_viscous + u·own_dynamic + ξ·(object_static + u·object_dynamic)`,
+/// each joint within `±limit` (`own_static` holds what does not change with u, Coulomb
+/// friction included; `own_viscous` is the drives' damping·q̇ at the nominal speed, 0
+/// unless given by [`SharedTorques::with_viscous`]). Series are `samples × joints` values, sample by sample;
 /// `object_*` are the torques of carrying the whole object (ξ = 1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SharedTorques {
     limit: Vec<f64>,
     own_static: Vec<f64>,
+    own_viscous: Vec<f64>,
     own_dynamic: Vec<f64>,
     object_static: Vec<f64>,
     object_dynamic: Vec<f64>,
@@ -41,12 +44,30 @@ impl SharedTorques {
             ],
         )?;
         Ok(SharedTorques {
+            own_viscous: vec![0.0; own_static.len()],
             limit,
             own_static,
             own_dynamic,
             object_static,
             object_dynamic,
         })
+    }
+
+    /// The same torques with viscous friction `own_viscous·√u` (damping·q̇ at the
+    /// nominal speed, `samples × joints` values).
+    ///
+    /// Errors: a length that disagrees, a non-finite value.
+    pub fn with_viscous(mut self, own_viscous: Vec<f64>) -> Result<Self, ScalingError> {
+        check_sampled(
+            self.limit.len(),
+            &self.limit,
+            &[
+                ("own_static", &self.own_static),
+                ("own_viscous", &own_viscous),
+            ],
+        )?;
+        self.own_viscous = own_viscous;
+        Ok(self)
     }
 
     /// Number of joints.
@@ -68,15 +89,17 @@ impl SharedTorques {
     pub fn torque(&self, sample: usize, joint: usize, xi: f64, u: f64) -> f64 {
         let i = sample * self.limit.len() + joint;
         self.own_static[i]
+            + u.sqrt() * self.own_viscous[i]
             + u * self.own_dynamic[i]
             + xi * (self.object_static[i] + u * self.object_dynamic[i])
     }
 
     /// The shares ξ ∈ [0, 1] this arm admits at scale u (`None`: none).
     fn shares_at(&self, arm: usize, u: f64) -> Option<(f64, f64)> {
+        let v = u.sqrt();
         let pairs = (0..self.own_static.len()).map(|i| {
             (
-                self.own_static[i] + u * self.own_dynamic[i],
+                self.own_static[i] + v * self.own_viscous[i] + u * self.own_dynamic[i],
                 self.object_static[i] + u * self.object_dynamic[i],
             )
         });
@@ -145,7 +168,8 @@ pub fn fastest_scaling_best_shares(
     check_rate_arms(rates, arms.len())?;
     let mut cap = f64::INFINITY;
     for (arm, (t, r)) in arms.iter().zip(rates).enumerate() {
-        cap = cap.min(rate_bound(r, arm, t.joints(), t.samples())?.0);
+        let v = rate_bound(r, arm, t.joints(), t.samples())?.0;
+        cap = cap.min(v * v);
     }
     let Some(at_rest) = shares_at(arms, 0.0) else {
         return Err(ScalingError::NoSharesAtRest);

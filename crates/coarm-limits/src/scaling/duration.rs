@@ -1,7 +1,8 @@
 //! The fastest uniform time scaling of a sampled trajectory, in closed form.
 
 use super::affine::check_sampled;
-use super::{AffineTorques, ScalingError, TorqueBinding};
+use super::speed::{SpeedInterval, SpeedSet, SpeedTorques};
+use super::{ScalingError, TorqueBinding};
 
 /// Joint rates of one arm sampled along the trajectory at its nominal duration
 /// (κ = 1), with their limits: scaling the duration by κ divides them by κ.
@@ -26,15 +27,16 @@ impl JointRates {
         })
     }
 
-    /// The largest u = 1/κ² with `|q̇|·√u ≤ q̇max` everywhere, `u ≤ (q̇max/|q̇|)²`, and the
-    /// sample and joint that set it (`(∞, None)` when no joint moves).
-    fn u_max(&self) -> (f64, Option<(usize, usize)>) {
+    /// The largest speed factor v = 1/κ with `|q̇|·v ≤ q̇max` everywhere,
+    /// `v ≤ q̇max/|q̇|`, and the sample and joint that set it (`(∞, None)` when no joint
+    /// moves).
+    fn v_max(&self) -> (f64, Option<(usize, usize)>) {
         let mut best = (f64::INFINITY, None);
         for (i, r) in self.rate.iter().enumerate() {
             if *r != 0.0 {
-                let u = (self.limit[i % self.joints] / r).powi(2);
-                if u < best.0 {
-                    best = (u, Some((i / self.joints, i % self.joints)));
+                let v = self.limit[i % self.joints] / r.abs();
+                if v < best.0 {
+                    best = (v, Some((i / self.joints, i % self.joints)));
                 }
             }
         }
@@ -42,8 +44,8 @@ impl JointRates {
     }
 }
 
-/// The largest u the rates of `arm` allow and what sets it, after checking they match
-/// the arm's torques (`joints`, `samples`).
+/// The largest speed factor v = 1/κ the rates of `arm` allow and what sets it, after
+/// checking they match the arm's torques (`joints`, `samples`).
 pub(super) fn rate_bound(
     r: &JointRates,
     arm: usize,
@@ -57,9 +59,9 @@ pub(super) fn rate_bound(
             found: r.rate.len(),
         });
     }
-    let (u, at) = r.u_max();
+    let (v, at) = r.v_max();
     Ok((
-        u,
+        v,
         at.map(|(sample, joint)| ScalingLimit::Rate { arm, sample, joint }),
     ))
 }
@@ -93,8 +95,9 @@ pub enum ScalingLimit {
 }
 
 /// The admissible uniform time scalings, from [`fastest_scaling`]: durations κ·T with
-/// κ in `[kappa_min, kappa_max]`, i.e. u = 1/κ² in `[u_min, u_max]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// κ in `[kappa_min, kappa_max]`, i.e. u = 1/κ² in `[u_min, u_max]`, except for the gaps
+/// between `intervals` when there are several.
+#[derive(Clone, Debug, PartialEq)]
 pub struct TimeScaling {
     /// The largest u (+∞: nothing scales, the motion can be sped up without bound).
     pub u_max: f64,
@@ -109,6 +112,9 @@ pub struct TimeScaling {
     pub kappa_max: f64,
     /// What sets u_min when it is above 0.
     pub min_by: Option<TorqueBinding>,
+    /// The admissible speed factors v = 1/κ = √u, in increasing order: one interval
+    /// unless some torque is feasible only at low and at high speed but not in between.
+    pub intervals: Vec<SpeedInterval>,
 }
 
 impl TimeScaling {
@@ -118,71 +124,74 @@ impl TimeScaling {
     }
 }
 
-/// The fastest uniform time scaling. Running the trajectory κ times slower divides q̇
-/// by κ and q̈, the object's acceleration, ω̇ and ω×Iω by κ²; gravity and static wrenches
-/// stay. So each torque is `A(t) + u·B(t)` with u = 1/κ² (`torques[i]`: base A, slope B
-/// per arm) and each joint rate `|q̇(t)|·√u ≤ q̇max` gives `u ≤ (q̇max/|q̇|)²`. The
-/// admissible u is the intersection of these intervals: the largest gives the shortest
-/// duration κ_min·T = T/√u_max. `rates` is empty (no rate limits) or one per arm.
+fn torque_of(limit: Option<ScalingLimit>) -> Option<TorqueBinding> {
+    match limit {
+        Some(ScalingLimit::Torque(b)) => Some(b),
+        _ => None,
+    }
+}
+
+/// The fastest uniform time scaling. Running the trajectory κ times slower multiplies q̇
+/// by v = 1/κ and q̈, the object's acceleration, ω̇ and ω×Iω by v²; gravity, static
+/// wrenches and Coulomb friction stay, viscous friction scales with v. So each torque is
+/// `F + D·v + B·v²` (`torques[i]`, see [`SpeedTorques`]) and each joint rate
+/// `|q̇(t)|·v ≤ q̇max`. The admissible v is the intersection of the intervals these give
+/// (exact roots of each quadratic): its largest v gives the shortest duration
+/// κ_min·T = T/v_max. `rates` is empty (no rate limits) or one per arm. Results are
+/// given in u = v² as well.
 ///
-/// Errors: a static torque over its limit (`B = 0`: no speed helps), torques that admit no
-/// common u, u_max = 0 (no finite duration), rates not one per arm of matching size.
+/// Errors: a static torque over its limit (nothing that scales: no speed helps), torques
+/// that admit no common v, v_max = 0 (no finite duration), rates not one per arm of
+/// matching size.
 ///
 /// ```
-/// use coarm_limits::scaling::{AffineTorques, JointRates, fastest_scaling};
+/// use coarm_limits::scaling::{AffineTorques, JointRates, SpeedTorques, fastest_scaling};
 /// // One joint, limit 10: gravity 2, inertial 2 at the nominal speed → u ≤ 4 (κ ≥ ½).
 /// let arm = AffineTorques::new(1, vec![2.0], vec![2.0], vec![10.0]).unwrap();
+/// let arm = SpeedTorques::without_viscous(&arm);
 /// assert_eq!(fastest_scaling(&[arm.clone()], &[]).unwrap().kappa_min, 0.5);
-/// // A rate of 1 with limit 1.5: u ≤ 2.25 binds first (κ ≥ 2/3).
+/// // A rate of 1 with limit 1.5: v ≤ 1.5 binds first (κ ≥ 2/3).
 /// let rates = JointRates::new(1, vec![1.0], vec![1.5]).unwrap();
 /// let s = fastest_scaling(&[arm], &[rates]).unwrap();
 /// assert!((s.kappa_min - 2.0 / 3.0).abs() < 1e-15);
+/// // With viscous friction 2·v as well: 2 + 2v + 2v² ≤ 10 → v = (−1 + √17)/2.
+/// let arm = SpeedTorques::new(1, vec![2.0], vec![2.0], vec![2.0], vec![10.0]).unwrap();
+/// let s = fastest_scaling(&[arm], &[]).unwrap();
+/// assert!((s.kappa_min - 2.0 / (17f64.sqrt() - 1.0)).abs() < 1e-15);
 /// ```
 pub fn fastest_scaling(
-    torques: &[AffineTorques],
+    torques: &[SpeedTorques],
     rates: &[JointRates],
 ) -> Result<TimeScaling, ScalingError> {
     check_rate_arms(rates, torques.len())?;
-    let (mut u_max, mut limited_by) = (f64::INFINITY, None);
-    let (mut u_min, mut min_by) = (0.0, None);
+    let mut set = SpeedSet::all();
     for (arm, t) in torques.iter().enumerate() {
-        let range = t.range(arm)?;
-        if range.max < u_max {
-            (u_max, limited_by) = (range.max, range.max_by.map(ScalingLimit::Torque));
-        }
-        if range.min > u_min {
-            (u_min, min_by) = (range.min, range.min_by);
-        }
+        set = set.intersect(&t.admissible(arm)?);
         if let Some(r) = rates.get(arm) {
-            let (u, at) = rate_bound(r, arm, t.joints(), t.samples())?;
-            if u < u_max {
-                (u_max, limited_by) = (u, at);
-            }
+            let (v, at) = rate_bound(r, arm, t.joints(), t.samples())?;
+            set = set.intersect(&SpeedSet::up_to(v, at));
         }
     }
-    if u_min > u_max {
-        let highest = match limited_by {
-            Some(ScalingLimit::Torque(b)) => Some(b),
-            _ => None,
-        };
+    let (Some(first), Some(last)) = (set.intervals.first(), set.intervals.last()) else {
+        let (lowest, highest) = set.emptied_by.unwrap_or((None, None));
         return Err(ScalingError::NoCommonScale {
-            lowest: min_by,
-            highest,
+            lowest: torque_of(lowest),
+            highest: torque_of(highest),
+        });
+    };
+    if last.hi <= 0.0 {
+        return Err(ScalingError::NoFiniteDuration {
+            by: torque_of(last.hi_by),
         });
     }
-    if u_max <= 0.0 {
-        let by = match limited_by {
-            Some(ScalingLimit::Torque(b)) => Some(b),
-            _ => None,
-        };
-        return Err(ScalingError::NoFiniteDuration { by });
-    }
+    let (u_max, u_min) = (last.hi * last.hi, first.lo * first.lo);
     Ok(TimeScaling {
         u_max,
-        kappa_min: 1.0 / u_max.sqrt(),
-        limited_by,
+        kappa_min: 1.0 / last.hi,
+        limited_by: last.hi_by,
         u_min,
-        kappa_max: 1.0 / u_min.sqrt(),
-        min_by,
+        kappa_max: 1.0 / first.lo,
+        min_by: torque_of(first.lo_by),
+        intervals: set.intervals.clone(),
     })
 }

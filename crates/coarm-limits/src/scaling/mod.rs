@@ -10,9 +10,11 @@ mod best_shares;
 mod duration;
 mod error;
 mod payload;
+mod speed;
 
 pub use affine::{AffineTorques, ScaleRange, TorqueBinding};
 pub use best_shares::{BestScaling, SharedTorques, fastest_scaling_best_shares};
 pub use duration::{JointRates, ScalingLimit, TimeScaling, fastest_scaling};
 pub use error::ScalingError;
 pub use payload::{BestShares, FixedShares, heaviest_best, heaviest_fixed};
+pub use speed::{SpeedInterval, SpeedSet, SpeedTorques, below};
