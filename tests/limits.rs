@@ -235,3 +235,33 @@ fn a_bad_step_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt 0"));
 }
+
+/// On every shipped scene the time-optimal duration along the path lies between the
+/// bound of the rate limits alone (no profile on the grid is faster) and the fastest
+/// uniform timing (one admissible timing of the same path), and its stretches tile it.
+#[test]
+fn the_time_optimal_duration_lies_between_the_rate_bound_and_the_uniform_one() {
+    for name in [
+        "wang1997_board",
+        "puma_pair_heavy_box",
+        "board_tilt_and_turn",
+    ] {
+        let r = limits(&common::scene(name));
+        let t = &r["scene_xi"]["time_optimal"];
+        let optimal = f(&t["duration"]);
+        let uniform = f(&r["scene_xi"]["uniform"]["duration"]);
+        let bound = f(&t["rate_bound"]);
+        assert!(
+            bound > 0.0 && bound <= optimal,
+            "{name}: {bound} vs {optimal}"
+        );
+        assert!(optimal <= uniform, "{name}: {optimal} vs {uniform}");
+        let stretches = t["stretches"].as_array().unwrap();
+        assert_eq!(f(&stretches[0]["from"]), 0.0);
+        assert!((f(&stretches[stretches.len() - 1]["to"]) - optimal).abs() < 1e-12);
+        for w in stretches.windows(2) {
+            assert!((f(&w[0]["to"]) - f(&w[1]["from"])).abs() < 1e-12);
+        }
+        assert!(stretches.iter().any(|s| s["kind"] == "torque"), "{name}");
+    }
+}

@@ -3,7 +3,8 @@
 
 use crate::report::num;
 use crate::{InputError, load_scene};
-use coarm_carry::limits::{Binding, BindingKind, Sampled};
+use coarm_carry::limits::path::sample_path;
+use coarm_carry::limits::{Binding, BindingKind, Sampled, topp};
 use coarm_carry::xi::shares;
 use coarm_limits::Bound;
 use coarm_limits::scaling::ScalingError;
@@ -42,6 +43,7 @@ pub fn run(args: &Args) -> Result<(), InputError> {
             "xi": xi,
             "payload": payload_fixed(&sampled, mass),
             "uniform": uniform_fixed(&sampled, duration),
+            "time_optimal": time_optimal(&scene, &rigs, &sampled, dt, duration),
         },
         "best_xi": {
             "payload": payload_best(&sampled, mass),
@@ -180,6 +182,84 @@ fn uniform_best(s: &Sampled, duration: f64) -> Value {
     }
 }
 
+/// The time-optimal timing along the scene's path with its shares (TOPP-RA).
+fn time_optimal(
+    scene: &coarm_scene::Scene,
+    rigs: &[coarm_carry::Rig],
+    s: &Sampled,
+    dt: f64,
+    duration: f64,
+) -> Value {
+    let legs = match sample_path(scene, rigs, &s.xi, dt) {
+        Ok(legs) => legs,
+        Err(e) => return none(e.to_string()),
+    };
+    match topp::time_optimal(s, &legs, 1.0) {
+        Ok(r) => json!({
+            "duration": r.duration,
+            "factor": r.duration / duration,
+            "rate_bound": r.rate_bound,
+            "legs": r.legs.iter().zip(&legs).map(|(t, l)| match (t, l) {
+                (Some(t), Some(l)) => json!({
+                    "nominal": l.nominal,
+                    "duration": t.profile.duration(),
+                    "points": l.s.len(),
+                }),
+                _ => json!({"hold": true, "duration": 0.0}),
+            }).collect::<Vec<Value>>(),
+            "stretches": r.stretches.iter().map(stretch).collect::<Vec<Value>>(),
+        }),
+        Err((leg, e)) => none(format!("leg {leg}: {e}")),
+    }
+}
+
+fn stretch(st: &topp::Stretch) -> Value {
+    let (kind, bound) = match st.bind {
+        topp::Bind::Torque(Bound::Upper) => ("torque", Some("upper")),
+        topp::Bind::Torque(Bound::Lower) => ("torque", Some("lower")),
+        topp::Bind::Velocity => ("velocity", None),
+        topp::Bind::Braking => ("braking", None),
+        topp::Bind::End => ("end", None),
+    };
+    let (arm, joint) = match &st.at {
+        Some((a, j)) => (Some(a.as_str()), Some(j.as_str())),
+        None => (None, None),
+    };
+    json!({"from": st.from, "to": st.to, "kind": kind, "bound": bound, "arm": arm, "joint": joint})
+}
+
+fn time_optimal_text(v: &Value) -> String {
+    if let Some(reason) = v["none"].as_str() {
+        return format!("none: {reason}\n");
+    }
+    let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    let mut out = format!(
+        "{:.4} s ({:.4} × today's duration; rate limits alone: ≥ {:.4} s)\n",
+        f("duration"),
+        f("factor"),
+        f("rate_bound")
+    );
+    for st in v["stretches"].as_array().into_iter().flatten() {
+        let what = match (st["kind"].as_str(), st["bound"].as_str()) {
+            (Some("torque"), Some("upper")) => "τ at +τmax",
+            (Some("torque"), _) => "τ at −τmax",
+            (Some("velocity"), _) => "|q̇| at its limit",
+            (Some("braking"), _) => "braking for a limit ahead",
+            _ => "end condition",
+        };
+        let at = match (st["arm"].as_str(), st["joint"].as_str()) {
+            (Some(a), Some(j)) => format!("{a} {j}: "),
+            _ => String::new(),
+        };
+        out += &format!(
+            "    {:>7.4}–{:<7.4} s  {at}{what}\n",
+            st["from"].as_f64().unwrap_or(f64::NAN),
+            st["to"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    out
+}
+
 fn binding_text(b: &Value) -> String {
     if b.is_null() {
         return "-".into();
@@ -247,6 +327,8 @@ fn text(r: &Value) -> String {
         "duration",
         "today's duration",
     );
+    out += "  time-optimal:     ";
+    out += &time_optimal_text(&r["scene_xi"]["time_optimal"]);
     out += "\nwith the best constant shares\n  heaviest object:  ";
     out += &limit_text(&r["best_xi"]["payload"], "kg", "mass", "today's mass");
     out += "  fastest uniform:  ";

@@ -13,7 +13,9 @@ pub mod trajectory;
 
 pub use diagnostic::{Diagnostic, SceneErrors};
 
-pub use trajectory::{ObjectState, Segment, Timing, Trajectory, TrajectoryError, Waypoint};
+pub use trajectory::{
+    ObjectState, PathLeg, Segment, Timing, Trajectory, TrajectoryError, Waypoint,
+};
 
 use coarm_stick::{Grasp, RigidObject};
 use diagnostic::Reporter;

@@ -397,18 +397,140 @@ impl Trajectory {
 fn leg_state(a: &Waypoint, b: &Waypoint, timing: Timing, t: f64) -> ObjectState {
     let span = b.t - a.t;
     let (s, ds, dds) = timing.profile(((t - a.t) / span).clamp(0.0, 1.0));
-    let (ds, dds) = (ds / span, dds / (span * span));
+    ObjectState {
+        t,
+        ..line_state(a, b, s, ds / span, dds / (span * span))
+    }
+}
+
+/// The object on the straight line and fixed-axis turn from `a` to `b` at the fraction
+/// `s` of the way, moving along it at ṡ = `sd`, s̈ = `sdd`: X(s) is linear in s (CoM
+/// a + s·d, orientation exp(s·θ)·R_a), so velocity d·ṡ, ω = θ·ṡ, acceleration d·s̈,
+/// ω̇ = θ·s̈ (`t` is set to s).
+fn line_state(a: &Waypoint, b: &Waypoint, s: f64, sd: f64, sdd: f64) -> ObjectState {
     let d = b.pose.translation.vector - a.pose.translation.vector;
     // World-frame rotation from a to b: R_b = exp(θ) R_a.
     let theta = (b.pose.rotation * a.pose.rotation.inverse()).scaled_axis();
     ObjectState {
-        t,
+        t: s,
         position: a.pose.translation.vector + d * s,
         orientation: UnitQuaternion::from_scaled_axis(theta * s) * a.pose.rotation,
-        velocity: d * ds,
-        angular_velocity: theta * ds,
-        linear_acceleration: d * dds,
-        angular_acceleration: theta * dds,
+        velocity: d * sd,
+        angular_velocity: theta * sd,
+        linear_acceleration: d * sdd,
+        angular_acceleration: theta * sdd,
+    }
+}
+
+/// An object speed at or below this (m/s, rad/s) is rest: the segment trajectories'
+/// integrated velocities leave rounding errors of order 1e-17 where they stop.
+pub const REST_SPEED: f64 = 1e-9;
+
+/// One leg of the object's geometric path X(s), the form time-optimal retiming works on:
+/// the object at path position s moving with ṡ, s̈ ([`PathLeg::state`]) has velocity
+/// X′(s)·ṡ and acceleration X′(s)·s̈ + X″(s)·ṡ² (angular alike).
+#[derive(Debug, Clone, Copy)]
+pub enum PathLeg<'a> {
+    /// From one waypoint to the next: s ∈ [0, 1] the fraction of the way, X′ = (d, θ),
+    /// X″ = 0.
+    Line {
+        /// Start of the leg.
+        from: Waypoint,
+        /// End of the leg.
+        to: Waypoint,
+    },
+    /// A segment trajectory as one leg, s the nominal time: X′(s) and X″(s) are the
+    /// nominal velocity and acceleration at t = s.
+    Timed {
+        /// The trajectory.
+        trajectory: &'a Trajectory,
+    },
+}
+
+impl PathLeg<'_> {
+    /// The range of s.
+    pub fn range(&self) -> (f64, f64) {
+        match self {
+            PathLeg::Line { .. } => (0.0, 1.0),
+            PathLeg::Timed { trajectory } => (trajectory.start(), trajectory.end()),
+        }
+    }
+
+    /// The leg's duration on the nominal timing (s).
+    pub fn nominal_duration(&self) -> f64 {
+        match self {
+            PathLeg::Line { from, to } => to.t - from.t,
+            PathLeg::Timed { trajectory } => trajectory.end() - trajectory.start(),
+        }
+    }
+
+    /// Whether the object moves on this leg at all (a waypoint repeated is a hold).
+    pub fn moves(&self) -> bool {
+        match self {
+            PathLeg::Line { from, to } => {
+                let d = to.pose.translation.vector - from.pose.translation.vector;
+                let turn = (to.pose.rotation * from.pose.rotation.inverse()).angle();
+                d.norm() > 0.0 || turn > 0.0
+            }
+            PathLeg::Timed { .. } => true,
+        }
+    }
+
+    /// ṡ at the start and at the end on the nominal timing: 0 where the object is at rest
+    /// (every waypoint leg), 1 for a segment trajectory that starts (ends) moving, whose
+    /// parameter is its time.
+    pub fn end_speeds(&self) -> (f64, f64) {
+        match self {
+            PathLeg::Line { .. } => (0.0, 0.0),
+            PathLeg::Timed { trajectory } => {
+                let moving = |t: f64| {
+                    trajectory.state_at(t).is_some_and(|s| {
+                        s.velocity.norm() > REST_SPEED || s.angular_velocity.norm() > REST_SPEED
+                    })
+                };
+                let speed = |t| if moving(t) { 1.0 } else { 0.0 };
+                (speed(trajectory.start()), speed(trajectory.end()))
+            }
+        }
+    }
+
+    /// The object at path position `s` (clamped to the range) moving with ṡ = `sd`,
+    /// s̈ = `sdd`; its `t` is s.
+    pub fn state(&self, s: f64, sd: f64, sdd: f64) -> ObjectState {
+        match self {
+            PathLeg::Line { from, to } => line_state(from, to, s.clamp(0.0, 1.0), sd, sdd),
+            PathLeg::Timed { trajectory } => {
+                let n = trajectory
+                    .state_at(s.clamp(trajectory.start(), trajectory.end()))
+                    .expect("clamped to the trajectory");
+                ObjectState {
+                    t: s,
+                    velocity: n.velocity * sd,
+                    angular_velocity: n.angular_velocity * sd,
+                    linear_acceleration: n.velocity * sdd + n.linear_acceleration * (sd * sd),
+                    angular_acceleration: n.angular_velocity * sdd
+                        + n.angular_acceleration * (sd * sd),
+                    ..n
+                }
+            }
+        }
+    }
+}
+
+impl Trajectory {
+    /// The geometric path, leg by leg: one [`PathLeg::Line`] per pair of successive
+    /// waypoints, or the whole segment trajectory as one [`PathLeg::Timed`].
+    pub fn legs(&self) -> Vec<PathLeg<'_>> {
+        match &self.path {
+            Path::Waypoints { waypoints, .. } => waypoints
+                .windows(2)
+                .map(|w| PathLeg::Line {
+                    from: w[0],
+                    to: w[1],
+                })
+                .collect(),
+            Path::Segments { .. } => vec![PathLeg::Timed { trajectory: self }],
+        }
     }
 }
 

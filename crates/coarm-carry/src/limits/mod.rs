@@ -384,5 +384,8 @@ impl Sampled {
     }
 }
 
+pub mod path;
+pub mod topp;
+
 #[cfg(test)]
 mod tests;

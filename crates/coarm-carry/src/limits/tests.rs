@@ -88,3 +88,87 @@ fn a_heavier_object_adds_its_share_of_the_unit_load() {
     }
     assert_eq!(n, sampled.times.len());
 }
+
+/// q′ and q″ from the pipeline's differential kinematics against central finite
+/// differences of the IK positions q(s) (step h = 1e-4 of s, error O(h²)), on every leg
+/// of the heavy box and the board (13 points: none on the board's segment boundaries,
+/// where X″ jumps).
+#[test]
+fn path_derivatives_match_finite_differences_of_ik() {
+    for name in ["puma_pair_heavy_box", "wang1997_board"] {
+        let s = scene(name);
+        let rigs = crate::rigs(&s).unwrap();
+        let xi = crate::xi::shares(&s, &rigs).unwrap().xi;
+        for (i, leg) in s.trajectory.legs().iter().enumerate() {
+            if !leg.moves() {
+                continue;
+            }
+            let (s0, s1) = leg.range();
+            let h = 1e-4 * (s1 - s0);
+            let path = path::sample_leg(&s, &rigs, &xi, leg, i, 13).unwrap();
+            for k in 1..12 {
+                let at = path.s[k];
+                let q = |x: f64| {
+                    let mut run = Run::new(&s, &rigs, &xi, s.dt).unwrap();
+                    // Seed from the sampled point, then reach x.
+                    run.step(&leg.state(at, 0.0, 0.0)).unwrap();
+                    let sample = run.step(&leg.state(x, 0.0, 0.0)).unwrap();
+                    sample
+                        .arms
+                        .iter()
+                        .map(|a| a.q.as_slice().to_vec())
+                        .collect::<Vec<_>>()
+                };
+                let (minus, mid, plus) = (q(at - h), q(at), q(at + h));
+                for (a, arm) in path.arms.iter().enumerate() {
+                    let n = mid[a].len();
+                    for j in 0..n {
+                        let d1 = (plus[a][j] - minus[a][j]) / (2.0 * h);
+                        let d2 = (plus[a][j] - 2.0 * mid[a][j] + minus[a][j]) / (h * h);
+                        let (dq, ddq) = (arm.dq[k * n + j], arm.ddq[k * n + j]);
+                        assert!(
+                            (d1 - dq).abs() < 1e-5 * (1.0 + dq.abs()),
+                            "{name} leg {i} point {k} arm {a} joint {j}: q′ {dq} vs {d1}"
+                        );
+                        assert!(
+                            (d2 - ddq).abs() < 1e-2 * (1.0 + ddq.abs()),
+                            "{name} leg {i} point {k} arm {a} joint {j}: q″ {ddq} vs {d2}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The pipeline at a state moving with (ṡ, s̈) along the path gives exactly
+/// a·s̈ + b·ṡ² + c + D·ṡ from the three unit states: the torque is linear in s̈ and ṡ²
+/// (drives included: the sliding direction of q′ṡ is that of q′).
+#[test]
+fn path_torques_are_linear_in_the_path_acceleration_and_speed_squared() {
+    let s = scene("puma_pair_heavy_box");
+    let rigs = crate::rigs(&s).unwrap();
+    let xi = crate::xi::shares(&s, &rigs).unwrap().xi;
+    let legs = s.trajectory.legs();
+    let path = path::sample_leg(&s, &rigs, &xi, &legs[0], 0, 21).unwrap();
+    let mut run = Run::new(&s, &rigs, &xi, s.dt).unwrap();
+    for k in 1..20 {
+        for (sd, sdd) in [(0.7, -2.3), (3.1, 4.0), (0.2, 0.0)] {
+            let sample = run.step(&legs[0].state(path.s[k], sd, sdd)).unwrap();
+            for (i, arm) in sample.arms.iter().enumerate() {
+                let p = &path.arms[i];
+                let n = arm.tau.len();
+                for j in 0..n {
+                    let m = k * n + j;
+                    let predicted = p.a[m] * sdd + p.b[m] * sd * sd + p.c[m] + p.viscous[m] * sd;
+                    let scale = 1.0 + arm.tau[j].abs();
+                    assert!(
+                        (arm.tau[j] - predicted).abs() < 1e-7 * scale,
+                        "point {k} arm {i} joint {j}: {} vs {predicted}",
+                        arm.tau[j]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,268 @@
+//! The time-optimal timing of the carry along its path: the sampled coefficients of
+//! [`super::path`] fed to TOPP-RA ([`coarm_limits::topp::solve`]), leg by leg.
+//!
+//! Per grid point and checked joint, `|a·s̈ + b·ṡ² + c + D·ṡ| ≤ τmax` with D = damping·q′
+//! (viscous friction), and per joint with a rate limit `ṡ² ≤ (q̇max/|q′|)²`. Viscous
+//! friction is linear in ṡ = √x, not in x = ṡ²; it is bounded conservatively by a tangent
+//! of the concave √x: `√x ≤ √x₀/2 + x/(2√x₀)` for any x₀ > 0 (equality at x₀). Each joint
+//! gives two one-sided rows: `τ ≤ τmax` with the tangent where D > 0 (where D ≤ 0 the term
+//! only lowers τ and is dropped, i.e. bounded by 0), and `τ ≥ −τmax` mirrored. Every row
+//! then implies the true constraint at any x, so the profile is admissible with drives.
+//! The tangent points are the previous profile's ṡ² (the largest of the point and its
+//! neighbours, so that rest points tangent where the profile moves): a first pass without
+//! viscous friction, then [`VISCOUS_PASSES`] conservative passes, each exact where it
+//! meets the tangent point.
+//!
+//! Rows at both ends of every interval ([`Discretisation::Interpolation`]): between the
+//! grid points the continuous constraints hold to O(Δs²).
+
+use super::Sampled;
+use super::path::LegPath;
+use coarm_limits::Bound;
+use coarm_limits::topp::{
+    Discretisation, Limit, Options, PathConstraints, Profile, Row, ToppError, solve, speed_bound,
+};
+
+/// Conservative passes after the first (see the module doc).
+pub const VISCOUS_PASSES: usize = 2;
+
+/// What a row or speed bound is: a joint of an arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct JointRef {
+    arm: usize,
+    joint: usize,
+}
+
+/// What holds the profile back on a stretch of time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bind {
+    /// A joint torque at a limit (while accelerating, or braking on a row).
+    Torque(Bound),
+    /// A joint rate at its limit.
+    Velocity,
+    /// On the edge of the controllable set: braking for a limit further on.
+    Braking,
+    /// The end condition.
+    End,
+}
+
+/// A stretch of the time-optimal profile with one binding constraint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stretch {
+    /// Start (s, from the start of the carry on the optimal timing).
+    pub from: f64,
+    /// End (s).
+    pub to: f64,
+    /// What binds.
+    pub bind: Bind,
+    /// Arm and joint names (`None` for braking and the end).
+    pub at: Option<(String, String)>,
+}
+
+/// One leg's time-optimal timing.
+#[derive(Debug, Clone)]
+pub struct LegTiming {
+    /// The profile on the leg's grid (times from the leg's start).
+    pub profile: Profile,
+    /// The leg's time if only the joint-rate limits applied: Σ 2Δ/(√xv_k + √xv_{k+1})
+    /// with xv the rate bound on ṡ² — no admissible profile on this grid is faster.
+    pub rate_bound: f64,
+}
+
+/// The time-optimal timing of the whole path.
+#[derive(Debug, Clone)]
+pub struct TimeOptimal {
+    /// Per leg (holds included, with `None`: the object does not move, 0 s).
+    pub legs: Vec<Option<LegTiming>>,
+    /// Total duration (s).
+    pub duration: f64,
+    /// The velocity-limits-only lower bound on it (s).
+    pub rate_bound: f64,
+    /// Stretches of time and what binds there, in order.
+    pub stretches: Vec<Stretch>,
+}
+
+/// The rows' joints: every checked joint of every arm, two rows each (upper, lower).
+fn torque_joints(s: &Sampled) -> Vec<JointRef> {
+    let mut out = Vec::new();
+    for (arm, a) in s.arms.iter().enumerate() {
+        for (joint, e) in a.effort.iter().enumerate() {
+            if *e > 0.0 {
+                out.push(JointRef { arm, joint });
+            }
+        }
+    }
+    out
+}
+
+/// The joints with a rate limit.
+fn rate_joints(s: &Sampled) -> Vec<JointRef> {
+    let mut out = Vec::new();
+    for (arm, a) in s.arms.iter().enumerate() {
+        for (joint, v) in a.velocity.iter().enumerate() {
+            if *v > 0.0 {
+                out.push(JointRef { arm, joint });
+            }
+        }
+    }
+    out
+}
+
+/// The bound on ṡ² at point k from the rate limits (× `scale`), and the joint setting it.
+fn rate_limit(
+    s: &Sampled,
+    leg: &LegPath,
+    rates: &[JointRef],
+    k: usize,
+    scale: f64,
+) -> (f64, Option<JointRef>) {
+    let (dq, max): (Vec<f64>, Vec<f64>) = rates
+        .iter()
+        .map(|r| {
+            let n = s.arms[r.arm].joints.len();
+            (
+                leg.arms[r.arm].dq[k * n + r.joint],
+                s.arms[r.arm].velocity[r.joint] * scale,
+            )
+        })
+        .unzip();
+    let (x, at) = speed_bound(&dq, &max);
+    (x, at.map(|i| rates[i]))
+}
+
+/// The tangent point at k: the largest ṡ² of the point and its neighbours.
+fn tangent_point(x: &[f64], k: usize) -> f64 {
+    let lo = k.saturating_sub(1);
+    let hi = (k + 1).min(x.len() - 1);
+    x[lo..=hi].iter().copied().fold(0.0, f64::max).max(1e-12)
+}
+
+/// `D·√x` bounded above by a line in x: the tangent at x₀ where D > 0, 0 otherwise.
+fn viscous_above(d: f64, x0: Option<f64>) -> (f64, f64) {
+    match x0 {
+        Some(x0) if d > 0.0 => (d / (2.0 * x0.sqrt()), d * x0.sqrt() / 2.0),
+        _ => (0.0, 0.0),
+    }
+}
+
+/// The leg's constraints with every limit × `scale`; viscous friction tangent at `x0`
+/// (`None`: left out).
+fn constraints(
+    s: &Sampled,
+    leg: &LegPath,
+    scale: f64,
+    x0: Option<&[f64]>,
+) -> Result<PathConstraints, ToppError> {
+    let (torques, rates) = (torque_joints(s), rate_joints(s));
+    let points = leg.s.len();
+    let mut rows = Vec::with_capacity(points * 2 * torques.len());
+    let mut x_max = Vec::with_capacity(points);
+    for k in 0..points {
+        let x0k = x0.map(|x| tangent_point(x, k));
+        for r in &torques {
+            let n = s.arms[r.arm].joints.len();
+            let (p, i) = (&leg.arms[r.arm], k * n + r.joint);
+            let limit = s.arms[r.arm].effort[r.joint] * scale;
+            let (bu, cu) = viscous_above(p.viscous[i], x0k);
+            // −D·√x ≤ line  ⇔  D·√x ≥ −line: the lower row's bound on the viscous term.
+            let (bl, cl) = viscous_above(-p.viscous[i], x0k);
+            rows.push(Row {
+                a: p.a[i],
+                b: p.b[i] + bu,
+                c: p.c[i] + cu,
+                lo: f64::NEG_INFINITY,
+                hi: limit,
+            });
+            rows.push(Row {
+                a: p.a[i],
+                b: p.b[i] - bl,
+                c: p.c[i] - cl,
+                lo: -limit,
+                hi: f64::INFINITY,
+            });
+        }
+        x_max.push(rate_limit(s, leg, &rates, k, scale).0);
+    }
+    PathConstraints::new(leg.s.clone(), 2 * torques.len(), rows, x_max)
+}
+
+/// The time-optimal profile of one leg with every limit × `scale` (1 − margin).
+pub fn leg_profile(s: &Sampled, leg: &LegPath, scale: f64) -> Result<LegTiming, ToppError> {
+    let (v0, v1) = leg.end_speeds;
+    let options = Options {
+        x_start: v0 * v0,
+        x_end: v1 * v1,
+        discretisation: Discretisation::Interpolation,
+    };
+    let mut profile = solve(&constraints(s, leg, scale, None)?, &options)?;
+    let damped = leg.arms.iter().any(|a| a.viscous.iter().any(|d| *d != 0.0));
+    if damped {
+        for _ in 0..VISCOUS_PASSES {
+            profile = solve(&constraints(s, leg, scale, Some(&profile.x))?, &options)?;
+        }
+    }
+    let rates = rate_joints(s);
+    let xv: Vec<f64> = (0..leg.s.len())
+        .map(|k| rate_limit(s, leg, &rates, k, scale).0)
+        .collect();
+    let rate_bound = (0..leg.s.len() - 1)
+        .map(|k| 2.0 * (leg.s[k + 1] - leg.s[k]) / (xv[k].sqrt() + xv[k + 1].sqrt()))
+        .sum();
+    Ok(LegTiming {
+        profile,
+        rate_bound,
+    })
+}
+
+/// The time-optimal timing of every leg (`None` for a hold: `legs[i]` is `None`) with
+/// every limit × `scale`, and where each stretch of it is bound.
+pub fn time_optimal(
+    s: &Sampled,
+    legs: &[Option<LegPath>],
+    scale: f64,
+) -> Result<TimeOptimal, (usize, ToppError)> {
+    let (torques, rates) = (torque_joints(s), rate_joints(s));
+    let mut out = TimeOptimal {
+        legs: Vec::new(),
+        duration: 0.0,
+        rate_bound: 0.0,
+        stretches: Vec::new(),
+    };
+    for (i, leg) in legs.iter().enumerate() {
+        let Some(leg) = leg else {
+            out.legs.push(None);
+            continue;
+        };
+        let timing = leg_profile(s, leg, scale).map_err(|e| (i, e))?;
+        let p = &timing.profile;
+        let first = out.stretches.len();
+        for (k, limit) in p.limits.iter().enumerate() {
+            let (bind, at) = match *limit {
+                Limit::Row { row, bound, .. } => (Bind::Torque(bound), Some(torques[row / 2])),
+                Limit::Speed { point } => {
+                    (Bind::Velocity, rate_limit(s, leg, &rates, point, scale).1)
+                }
+                Limit::Controllable { .. } => (Bind::Braking, None),
+                Limit::End => (Bind::End, None),
+            };
+            let at = at.map(|r| {
+                let a = &s.arms[r.arm];
+                (a.name.clone(), a.joints[r.joint].clone())
+            });
+            let (from, to) = (out.duration + p.t[k], out.duration + p.t[k + 1]);
+            let same = out.stretches.len() > first
+                && out
+                    .stretches
+                    .last()
+                    .is_some_and(|l| l.bind == bind && l.at == at);
+            match out.stretches.last_mut() {
+                Some(last) if same => last.to = to,
+                _ => out.stretches.push(Stretch { from, to, bind, at }),
+            }
+        }
+        out.duration += p.duration();
+        out.rate_bound += timing.rate_bound;
+        out.legs.push(Some(timing));
+    }
+    Ok(out)
+}
