@@ -7,6 +7,7 @@ mod internal;
 mod limits;
 mod log;
 mod report;
+mod retime;
 mod robot;
 mod trace;
 mod xi;
@@ -54,6 +55,10 @@ enum Command {
     /// How heavy, how fast: the heaviest object and the fastest uniform timing the arms'
     /// torque and rate limits allow, and what binds first.
     Limits(limits::Args),
+    /// The scene's path with its time-optimal timing (limits × (1 − margin)), written as a
+    /// scene with `trajectory.retimed` timing tables. Exit 0 written, 2 bad input or no
+    /// such timing (nothing written).
+    Retime(retime::Args),
     /// One arm model: its joints and limits, or its torques at one state.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -144,6 +149,7 @@ fn main() -> ExitCode {
         Command::Xi(args) => xi::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Limits(args) => limits::run(&args),
+        Command::Retime(args) => retime::run(&args),
         Command::Replay(args) => coarm_record::cli::run_replay(&args)
             .map(|_| ())
             .map_err(|e| InputError(e.to_string())),

@@ -4,7 +4,7 @@ use crate::diagnostic::Reporter;
 use crate::raw::{
     Mat3, Quat, RawArm, RawContact, RawGrasp, RawObject, RawPose, RawScene, RawTrajectory, Vec3,
 };
-use crate::trajectory::{Segment, Timing, Trajectory, TrajectoryError, Waypoint};
+use crate::trajectory::{Knot, Segment, Timing, Trajectory, TrajectoryError, Waypoint};
 use crate::{
     Arm, ArmRobot, DEFAULT_DT, DEFAULT_GRAVITY, DEFAULT_RAMP, GraspContact, Scene, XiPolicy,
     grasp_rpy_to_r_ic,
@@ -552,7 +552,54 @@ fn trajectory(
             None
         }
     };
+    let trajectory = match (&t.retimed, trajectory) {
+        (Some(tables), Some(base)) => retimed(r, tables, base),
+        (_, trajectory) => trajectory,
+    };
     (trajectory, dt)
+}
+
+/// The path of `base` timed by `trajectory.retimed`.
+fn retimed(
+    r: &mut Reporter,
+    tables: &Spanned<Vec<Spanned<crate::raw::RawTimingTable>>>,
+    base: Trajectory,
+) -> Option<Trajectory> {
+    let knots: Vec<Vec<Knot>> = tables
+        .get_ref()
+        .iter()
+        .map(|table| {
+            table
+                .get_ref()
+                .knots
+                .get_ref()
+                .iter()
+                .map(|&[t, s, sd]| Knot { t, s, sd })
+                .collect()
+        })
+        .collect();
+    Trajectory::retimed(base, knots)
+        .map_err(|e| match e {
+            TrajectoryError::Knot {
+                table,
+                knot,
+                what,
+                expected,
+                found,
+            } => r.report(
+                tables.get_ref()[table].get_ref().knots.span(),
+                format!("trajectory.retimed[{table}].knots[{knot}]"),
+                format!("{what} {expected}"),
+                found.to_string(),
+            ),
+            other => r.report(
+                tables.span(),
+                "trajectory.retimed",
+                "one timing table per moving leg of the path",
+                other.to_string(),
+            ),
+        })
+        .ok()
 }
 
 /// With `segments`: no timing keys (they go with waypoints); reports the first found.

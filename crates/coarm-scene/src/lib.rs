@@ -14,7 +14,7 @@ pub mod trajectory;
 pub use diagnostic::{Diagnostic, SceneErrors};
 
 pub use trajectory::{
-    ObjectState, PathLeg, Segment, Timing, Trajectory, TrajectoryError, Waypoint,
+    Knot, ObjectState, PathLeg, Segment, Timing, Trajectory, TrajectoryError, Waypoint,
 };
 
 use coarm_stick::{Grasp, RigidObject};

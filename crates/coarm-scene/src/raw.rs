@@ -273,6 +273,26 @@ pub(crate) struct RawTrajectory {
     /// Trapezoidal timing: fraction of each leg spent accelerating (and braking), (0, 0.5].
     #[schemars(with = "Option<f64>")]
     pub ramp: Option<Spanned<f64>>,
+    /// A new timing of the same path (written by `coarm retime`): one table per moving
+    /// leg of the path that `segments` or `waypoints` describe, in order (a repeated
+    /// waypoint is a hold and takes no time). The path keeps its geometry: waypoint leg k
+    /// is the straight line and fixed-axis turn X(s), s ∈ [0, 1] the fraction of the way;
+    /// a segment trajectory is one leg, s its own time. The times of `waypoints` and
+    /// `segments` then only parameterise the path.
+    #[schemars(with = "Option<Vec<RawTimingTable>>")]
+    pub retimed: Option<Spanned<Vec<Spanned<RawTimingTable>>>>,
+}
+
+/// One leg's timing s(t): knots `[t, s, ṡ]` at increasing t, s̈ constant between two
+/// knots (so s_{k+1} = s_k + ½(ṡ_k + ṡ_{k+1})·(t_{k+1} − t_k), checked to 1e-9), s from
+/// the leg's start to its end, ṡ ≥ 0 and 0 where the leg starts or ends at rest; each
+/// table starts when the previous one ends.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTimingTable {
+    /// `[t (s), s, ṡ (1/s)]` per knot.
+    #[schemars(with = "Vec<[f64; 3]>")]
+    pub knots: Spanned<Vec<[f64; 3]>>,
 }
 
 /// Waypoint timing laws.

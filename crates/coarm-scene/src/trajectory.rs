@@ -75,6 +75,28 @@ pub enum TrajectoryError {
         /// The previous waypoint's time (s).
         previous: f64,
     },
+    /// A retimed trajectory needs one timing table per moving leg of its path.
+    #[error("{found} timing table(s) for a path of {expected} moving leg(s)")]
+    TimingTables {
+        /// Moving legs of the path.
+        expected: usize,
+        /// Tables given.
+        found: usize,
+    },
+    /// A knot of a timing table is wrong: `what` says how, `expected` what it should be.
+    #[error("timing table {table}, knot {knot}: {what}: expected {expected}, found {found}")]
+    Knot {
+        /// The table (0: the first moving leg).
+        table: usize,
+        /// The knot.
+        knot: usize,
+        /// What is wrong.
+        what: &'static str,
+        /// The value it should have (or the bound it must respect).
+        expected: f64,
+        /// The value given.
+        found: f64,
+    },
 }
 
 /// The object's kinematic state at one instant, world axes; `position` is the CoM.
@@ -211,6 +233,13 @@ enum Path {
         waypoints: Vec<Waypoint>,
         timing: Timing,
     },
+    /// The path of `base`, timed by one table per moving leg.
+    Retimed {
+        base: Box<Trajectory>,
+        /// The base's leg each table times.
+        legs: Vec<usize>,
+        tables: Vec<Vec<Knot>>,
+    },
 }
 
 /// The object's motion over [start, end]: contiguous constant-acceleration segments
@@ -280,6 +309,7 @@ impl Trajectory {
         match &self.path {
             Path::Segments { segments, .. } => segments[0].from,
             Path::Waypoints { waypoints, .. } => waypoints[0].t,
+            Path::Retimed { tables, .. } => tables[0][0].t,
         }
     }
 
@@ -288,6 +318,7 @@ impl Trajectory {
         match &self.path {
             Path::Segments { segments, .. } => segments[segments.len() - 1].to,
             Path::Waypoints { waypoints, .. } => waypoints[waypoints.len() - 1].t,
+            Path::Retimed { tables, .. } => tables[tables.len() - 1].last().expect("2 knots").t,
         }
     }
 
@@ -310,6 +341,16 @@ impl Trajectory {
                     .partition_point(|w| w.t <= t)
                     .clamp(1, waypoints.len() - 1);
                 leg_state(&waypoints[k - 1], &waypoints[k], *timing, t)
+            }
+            Path::Retimed { base, legs, tables } => {
+                let i = tables
+                    .partition_point(|knots| knots[knots.len() - 1].t < t)
+                    .min(tables.len() - 1);
+                let (s, sd, sdd) = along(&tables[i], t);
+                ObjectState {
+                    t,
+                    ..base.legs()[legs[i]].state(s, sd, sdd)
+                }
             }
         })
     }
@@ -388,6 +429,23 @@ impl Trajectory {
                     .collect(),
                 timing: *timing,
             },
+            Path::Retimed { base, legs, tables } => Path::Retimed {
+                base: base.clone(),
+                legs: legs.clone(),
+                tables: tables
+                    .iter()
+                    .map(|knots| {
+                        knots
+                            .iter()
+                            .map(|k| Knot {
+                                t: k.t * kappa,
+                                s: k.s,
+                                sd: k.sd / kappa,
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            },
         };
         Trajectory { path }
     }
@@ -420,6 +478,103 @@ fn line_state(a: &Waypoint, b: &Waypoint, s: f64, sd: f64, sdd: f64) -> ObjectSt
         linear_acceleration: d * sdd,
         angular_acceleration: theta * sdd,
     }
+}
+
+/// One knot of a retimed leg's timing table: at time `t` the path position is `s`,
+/// moving along the path at ṡ = `sd` (s̈ is constant from one knot to the next).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Knot {
+    /// Time (s).
+    pub t: f64,
+    /// Path position (the leg's parameter, [`PathLeg::range`]).
+    pub s: f64,
+    /// ṡ (1/s of the parameter).
+    pub sd: f64,
+}
+
+/// Relative tolerance on a timing table's s: its ends and the constant-s̈ identity.
+pub const KNOT_TOLERANCE: f64 = 1e-9;
+
+/// (s, ṡ, s̈) at `t` on a timing table: on [t_k, t_{k+1}], s̈ = (ṡ_{k+1} − ṡ_k)/Δt,
+/// s = s_k + ṡ_k·τ + ½s̈·τ², ṡ = ṡ_k + s̈·τ with τ = t − t_k.
+fn along(knots: &[Knot], t: f64) -> (f64, f64, f64) {
+    let k = knots
+        .partition_point(|x| x.t <= t)
+        .clamp(1, knots.len() - 1)
+        - 1;
+    let (a, b) = (knots[k], knots[k + 1]);
+    let sdd = (b.sd - a.sd) / (b.t - a.t);
+    let tau = (t - a.t).clamp(0.0, b.t - a.t);
+    (
+        a.s + a.sd * tau + 0.5 * sdd * tau * tau,
+        a.sd + sdd * tau,
+        sdd,
+    )
+}
+
+/// The checks of [`Trajectory::retimed`] on one table.
+fn check_knots(
+    table: usize,
+    knots: &[Knot],
+    range: (f64, f64),
+    rest: (f64, f64),
+    previous_end: Option<f64>,
+) -> Result<(), TrajectoryError> {
+    let bad = |knot, what, expected, found| {
+        Err(TrajectoryError::Knot {
+            table,
+            knot,
+            what,
+            expected,
+            found,
+        })
+    };
+    if knots.len() < 2 {
+        return bad(0, "knots in the table (at least)", 2.0, knots.len() as f64);
+    }
+    let tol = KNOT_TOLERANCE * (range.1 - range.0).abs().max(1.0);
+    let last = knots.len() - 1;
+    for (k, x) in knots.iter().enumerate() {
+        if !x.t.is_finite() {
+            return bad(k, "a finite time", 0.0, x.t);
+        }
+        if !(x.sd.is_finite() && x.sd >= 0.0) {
+            return bad(k, "ṡ finite and ≥ (lower bound)", 0.0, x.sd);
+        }
+        if k > 0 && x.t <= knots[k - 1].t {
+            return bad(k, "a time after the previous knot's", knots[k - 1].t, x.t);
+        }
+    }
+    if let Some(end) = previous_end
+        && (knots[0].t - end).abs() > TIME_TOLERANCE
+    {
+        return bad(0, "t where the previous table ends", end, knots[0].t);
+    }
+    if (knots[0].s - range.0).abs() > tol {
+        return bad(0, "s at the start of the leg", range.0, knots[0].s);
+    }
+    if (knots[last].s - range.1).abs() > tol {
+        return bad(last, "s at the end of the leg", range.1, knots[last].s);
+    }
+    if rest.0 == 0.0 && knots[0].sd != 0.0 {
+        return bad(0, "ṡ where the leg starts at rest", 0.0, knots[0].sd);
+    }
+    if rest.1 == 0.0 && knots[last].sd != 0.0 {
+        return bad(last, "ṡ where the leg ends at rest", 0.0, knots[last].sd);
+    }
+    for k in 0..last {
+        let (a, b) = (knots[k], knots[k + 1]);
+        let expected = a.s + 0.5 * (a.sd + b.sd) * (b.t - a.t);
+        if (b.s - expected).abs() > tol {
+            return bad(
+                k + 1,
+                "s = s_k + ½(ṡ_k + ṡ_k+1)·Δt (constant s̈)",
+                expected,
+                b.s,
+            );
+        }
+    }
+    Ok(())
 }
 
 /// An object speed at or below this (m/s, rad/s) is rest: the segment trajectories'
@@ -530,7 +685,42 @@ impl Trajectory {
                 })
                 .collect(),
             Path::Segments { .. } => vec![PathLeg::Timed { trajectory: self }],
+            Path::Retimed { base, .. } => base.legs(),
         }
+    }
+
+    /// The path of `base` timed by `tables`, one per moving leg of it in order (a hold, a
+    /// waypoint repeated, takes no time): s(t) on each leg with constant s̈ between knots
+    /// ([`Knot`]), the object at X(s(t)) ([`PathLeg::state`]).
+    ///
+    /// Errors ([`TrajectoryError::TimingTables`], [`TrajectoryError::Knot`]): not one
+    /// table per moving leg; a table with fewer than 2 knots; times not increasing or
+    /// not contiguous from one table to the next; the first (last) s not the start (end)
+    /// of its leg; a ṡ negative or not finite; ṡ not 0 where the leg starts or ends at
+    /// rest; s_{k+1} − s_k ≠ ½(ṡ_k + ṡ_{k+1})·(t_{k+1} − t_k) (constant s̈).
+    pub fn retimed(base: Trajectory, tables: Vec<Vec<Knot>>) -> Result<Self, TrajectoryError> {
+        let all = base.legs();
+        let legs: Vec<usize> = (0..all.len()).filter(|&i| all[i].moves()).collect();
+        if tables.len() != legs.len() || legs.is_empty() {
+            return Err(TrajectoryError::TimingTables {
+                expected: legs.len(),
+                found: tables.len(),
+            });
+        }
+        let mut previous_end: Option<f64> = None;
+        for (table, (knots, &leg)) in tables.iter().zip(&legs).enumerate() {
+            let range = all[leg].range();
+            let rest = all[leg].end_speeds();
+            check_knots(table, knots, range, rest, previous_end)?;
+            previous_end = Some(knots[knots.len() - 1].t);
+        }
+        Ok(Trajectory {
+            path: Path::Retimed {
+                base: Box::new(base),
+                legs,
+                tables,
+            },
+        })
     }
 }
 

@@ -15,7 +15,8 @@
 //! and three pipeline steps at the pose of s give the coefficients: (0, 0) → c_r,
 //! (ṡ, s̈) = (0, 1) → a_r + c_r, (1, 0) → b_r + c_r. The drives add
 //! armature·(q′s̈ + q″ṡ²) (into a and b), friction·s(q′, q″) (the sliding direction for
-//! ṡ > 0, into c) and damping·q′·ṡ, kept apart as `viscous` (`τ = … + viscous·ṡ`: not of
+//! ṡ > 0, into c; at a point where the path is at rest it is that of q′s̈, which braking
+//! reverses, so there [`super::topp`] takes friction either way) and damping·q′·ṡ, kept apart as `viscous` (`τ = … + viscous·ṡ`: not of
 //! the TOPP form, see [`super::topp`]).
 
 use crate::{CarryError, Rig, Run};
@@ -34,6 +35,11 @@ pub struct ArmPath {
     pub c: Vec<f64>,
     /// Viscous friction per unit ṡ, damping·q′.
     pub viscous: Vec<f64>,
+    /// The Coulomb part of `c`, friction·s(q′, q″).
+    pub coulomb: Vec<f64>,
+    /// The Coulomb friction level, friction (where the path is at rest the sliding
+    /// direction is that of q̈ = q′s̈, either way).
+    pub friction: Vec<f64>,
     /// q′ = dq/ds.
     pub dq: Vec<f64>,
     /// q″ = d²q/ds².
@@ -150,8 +156,10 @@ pub fn sample_leg(
                 let (dq, ddq) = (a[i].2[j], b[i].2[j]);
                 out.a.push(a[i].0[j] - c[i].0[j] + drive.armature * dq);
                 out.b.push(b[i].0[j] - c[i].0[j] + drive.armature * ddq);
-                out.c
-                    .push(c[i].0[j] + drive.friction * sliding_direction(dq, ddq));
+                let coulomb = drive.friction * sliding_direction(dq, ddq);
+                out.c.push(c[i].0[j] + coulomb);
+                out.coulomb.push(coulomb);
+                out.friction.push(drive.friction);
                 out.viscous.push(drive.damping * dq);
                 out.dq.push(dq);
                 out.ddq.push(ddq);

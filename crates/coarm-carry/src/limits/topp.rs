@@ -13,6 +13,10 @@
 //! viscous friction, then [`VISCOUS_PASSES`] conservative passes, each exact where it
 //! meets the tangent point.
 //!
+//! Coulomb friction is `friction·sign q′` while the path moves; at a leg's end at rest its
+//! direction is that of q̈ = q′s̈ (braking reverses it), so there each side takes the
+//! friction that pushes it towards its limit.
+//!
 //! Rows at both ends of every interval ([`Discretisation::Interpolation`]): between the
 //! grid points the continuous constraints hold to O(Δs²).
 
@@ -157,8 +161,10 @@ fn constraints(
     let points = leg.s.len();
     let mut rows = Vec::with_capacity(points * 2 * torques.len());
     let mut x_max = Vec::with_capacity(points);
+    let (v0, v1) = leg.end_speeds;
     for k in 0..points {
         let x0k = x0.map(|x| tangent_point(x, k));
+        let at_rest = (k == 0 && v0 == 0.0) || (k + 1 == points && v1 == 0.0);
         for r in &torques {
             let n = s.arms[r.arm].joints.len();
             let (p, i) = (&leg.arms[r.arm], k * n + r.joint);
@@ -166,17 +172,24 @@ fn constraints(
             let (bu, cu) = viscous_above(p.viscous[i], x0k);
             // −D·√x ≤ line  ⇔  D·√x ≥ −line: the lower row's bound on the viscous term.
             let (bl, cl) = viscous_above(-p.viscous[i], x0k);
+            // At rest Coulomb friction opposes q̈, whichever way: its worst case per side.
+            let (up, down) = if at_rest {
+                let rigid = p.c[i] - p.coulomb[i];
+                (rigid + p.friction[i], rigid - p.friction[i])
+            } else {
+                (p.c[i], p.c[i])
+            };
             rows.push(Row {
                 a: p.a[i],
                 b: p.b[i] + bu,
-                c: p.c[i] + cu,
+                c: up + cu,
                 lo: f64::NEG_INFINITY,
                 hi: limit,
             });
             rows.push(Row {
                 a: p.a[i],
                 b: p.b[i] - bl,
-                c: p.c[i] - cl,
+                c: down - cl,
                 lo: -limit,
                 hi: f64::INFINITY,
             });
