@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(short, long, value_name = "FAST.toml")]
     output: PathBuf,
     /// Every torque and rate limit × (1 − margin) for the timing, 0 < margin < 1.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     margin: f64,
     /// Path grid step (s of nominal time per grid point; default: the scene's `dt`).
     #[arg(long, value_name = "DT")]
