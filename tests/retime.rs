@@ -179,7 +179,8 @@ fn a_bad_timing_table_is_a_located_error() {
     let good = std::fs::read_to_string(&fast).unwrap();
     let mut doc: toml::Table = toml::from_str(&good).unwrap();
     let tables = doc["trajectory"]["retimed"].as_array().unwrap().clone();
-    let cases: Vec<(Box<dyn Fn(&mut Vec<toml::Value>)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut Vec<toml::Value>)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|t| {
                 t.pop();
