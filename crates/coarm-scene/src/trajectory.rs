@@ -1054,4 +1054,81 @@ mod waypoint_tests {
             assert_eq!(n, traj.sample_times(0.05).count());
         }
     }
+
+    /// A segment trajectory retimed by the identity timing s = t (ṡ = 1 at every knot)
+    /// is itself; timed twice as slow (s = t/2, ṡ = ½) it is [`Trajectory::slowed`] by 2.
+    #[test]
+    fn retimed_by_the_identity_is_the_trajectory_and_by_half_speed_is_slowed() {
+        let base = Trajectory::from_segments(
+            Isometry3::translation(0.1, -0.2, 0.3),
+            Vector3::new(0.2, 0.0, -0.1),
+            Vector3::new(0.3, -0.5, 0.8),
+            vec![Segment {
+                from: 0.0,
+                to: 0.7,
+                linear: Vector3::new(0.5, 0.1, 0.2),
+                angular: Vector3::new(1.0, 0.4, -0.3),
+            }],
+        )
+        .unwrap();
+        let (t0, t1) = (base.start(), base.end());
+        let knots = |kappa: f64| {
+            (0..=10)
+                .map(|k| {
+                    let s = t0 + (t1 - t0) * k as f64 / 10.0;
+                    Knot {
+                        t: t0 + kappa * (s - t0),
+                        s,
+                        sd: 1.0 / kappa,
+                    }
+                })
+                .collect::<Vec<_>>()
+        };
+        let same = Trajectory::retimed(base.clone(), vec![knots(1.0)]).unwrap();
+        let slow = Trajectory::retimed(base.clone(), vec![knots(2.0)]).unwrap();
+        let reference = base.slowed(2.0);
+        for k in 0..=40 {
+            let t = t0 + (t1 - t0) * k as f64 / 40.0;
+            let (a, b) = (same.state_at(t).unwrap(), base.state_at(t).unwrap());
+            assert!((a.position - b.position).norm() < 1e-12);
+            assert!((a.linear_acceleration - b.linear_acceleration).norm() < 1e-12);
+            assert!((a.angular_acceleration - b.angular_acceleration).norm() < 1e-12);
+            let t2 = t0 + 2.0 * (t - t0);
+            let (c, d) = (slow.state_at(t2).unwrap(), reference.state_at(t2).unwrap());
+            assert!((c.velocity - d.velocity).norm() < 1e-12);
+            assert!((c.angular_velocity - d.angular_velocity).norm() < 1e-12);
+            assert!((c.linear_acceleration - d.linear_acceleration).norm() < 1e-12);
+        }
+    }
+
+    /// A timing table whose s does not follow constant s̈ is refused, naming the knot.
+    #[test]
+    fn a_timing_table_off_constant_acceleration_is_refused() {
+        let a = Waypoint {
+            t: 0.0,
+            pose: Isometry3::identity(),
+        };
+        let b = Waypoint {
+            t: 1.0,
+            pose: Isometry3::translation(1.0, 0.0, 0.0),
+        };
+        let base = Trajectory::from_waypoints(vec![a, b], Timing::Quintic).unwrap();
+        let knot = |t, s, sd| Knot { t, s, sd };
+        // s̈ = 1 then −1: s(1) = ½, s(2) = 1.
+        let good = vec![
+            knot(0.0, 0.0, 0.0),
+            knot(1.0, 0.5, 1.0),
+            knot(2.0, 1.0, 0.0),
+        ];
+        assert!(Trajectory::retimed(base.clone(), vec![good]).is_ok());
+        let bad = vec![
+            knot(0.0, 0.0, 0.0),
+            knot(1.0, 0.6, 1.0),
+            knot(2.0, 1.0, 0.0),
+        ];
+        assert!(matches!(
+            Trajectory::retimed(base, vec![bad]),
+            Err(TrajectoryError::Knot { knot: 1, .. })
+        ));
+    }
 }
