@@ -86,12 +86,12 @@ pub struct TimeOptimal {
     pub stretches: Vec<Stretch>,
 }
 
-/// The rows' joints: every checked joint of every arm, two rows each (upper, lower).
-fn torque_joints(s: &Sampled) -> Vec<JointRef> {
+/// The joints with a limit (`limit(arm)` > 0 per joint), in arm and joint order.
+fn joints_with(s: &Sampled, limit: impl Fn(&super::ArmSeries) -> &[f64]) -> Vec<JointRef> {
     let mut out = Vec::new();
     for (arm, a) in s.arms.iter().enumerate() {
-        for (joint, e) in a.effort.iter().enumerate() {
-            if *e > 0.0 {
+        for (joint, l) in limit(a).iter().enumerate() {
+            if *l > 0.0 {
                 out.push(JointRef { arm, joint });
             }
         }
@@ -99,17 +99,14 @@ fn torque_joints(s: &Sampled) -> Vec<JointRef> {
     out
 }
 
+/// The rows' joints: every joint with an effort limit, two rows each (upper, lower).
+fn torque_joints(s: &Sampled) -> Vec<JointRef> {
+    joints_with(s, |a| &a.effort)
+}
+
 /// The joints with a rate limit.
 fn rate_joints(s: &Sampled) -> Vec<JointRef> {
-    let mut out = Vec::new();
-    for (arm, a) in s.arms.iter().enumerate() {
-        for (joint, v) in a.velocity.iter().enumerate() {
-            if *v > 0.0 {
-                out.push(JointRef { arm, joint });
-            }
-        }
-    }
-    out
+    joints_with(s, |a| &a.velocity)
 }
 
 /// The bound on ṡ² at point k from the rate limits (× `scale`), and the joint setting it.
