@@ -52,8 +52,9 @@ enum Command {
     /// The carry as an MCAP file for Foxglove and Rerun (arms, object, wrench arrows,
     /// torques); optionally a Foxglove layout and a Rerun recording. Exit 130 on Ctrl-C.
     Log(log::Args),
-    /// How heavy, how fast: the heaviest object and the fastest uniform timing the arms'
-    /// torque and rate limits allow, and what binds first.
+    /// How heavy, how fast: the heaviest object, the fastest uniform timing and the
+    /// time-optimal timing along the path the arms' torque and rate limits allow, and what
+    /// binds.
     Limits(limits::Args),
     /// The scene's path with its time-optimal timing (limits × (1 − margin)), written as a
     /// scene with `trajectory.retimed` timing tables. Exit 0 written, 2 bad input or no
