@@ -9,6 +9,7 @@ mod log;
 mod new;
 mod place;
 mod report;
+mod retime;
 mod robot;
 mod trace;
 mod xi;
@@ -55,9 +56,14 @@ enum Command {
     /// The carry as an MCAP file for Foxglove and Rerun (arms, object, wrench arrows,
     /// torques); optionally a Foxglove layout and a Rerun recording. Exit 130 on Ctrl-C.
     Log(log::Args),
-    /// How heavy, how fast: the heaviest object and the fastest uniform timing the arms'
-    /// torque and rate limits allow, and what binds first.
+    /// How heavy, how fast: the heaviest object, the fastest uniform timing and the
+    /// time-optimal timing along the path the arms' torque and rate limits allow, and what
+    /// binds.
     Limits(limits::Args),
+    /// The scene's path with its time-optimal timing (limits × (1 − margin)), written as a
+    /// scene with `trajectory.retimed` timing tables. Exit 0 written, 2 bad input or no
+    /// such timing (nothing written).
+    Retime(retime::Args),
     /// One arm model: its joints and limits, or its torques at one state.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -162,6 +168,7 @@ fn main() -> ExitCode {
         Command::Xi(args) => xi::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Limits(args) => limits::run(&args),
+        Command::Retime(args) => retime::run(&args),
         Command::Replay(args) => coarm_record::cli::run_replay(&args)
             .map(|_| ())
             .map_err(|e| InputError(e.to_string())),

@@ -75,6 +75,28 @@ pub enum TrajectoryError {
         /// The previous waypoint's time (s).
         previous: f64,
     },
+    /// A retimed trajectory needs one timing table per moving leg of its path.
+    #[error("{found} timing table(s) for a path of {expected} moving leg(s)")]
+    TimingTables {
+        /// Moving legs of the path.
+        expected: usize,
+        /// Tables given.
+        found: usize,
+    },
+    /// A knot of a timing table is wrong: `what` says how, `expected` what it should be.
+    #[error("timing table {table}, knot {knot}: {what}: expected {expected}, found {found}")]
+    Knot {
+        /// The table (0: the first moving leg).
+        table: usize,
+        /// The knot.
+        knot: usize,
+        /// What is wrong.
+        what: &'static str,
+        /// The value it should have (or the bound it must respect).
+        expected: f64,
+        /// The value given.
+        found: f64,
+    },
 }
 
 /// The object's kinematic state at one instant, world axes; `position` is the CoM.
@@ -211,6 +233,13 @@ enum Path {
         waypoints: Vec<Waypoint>,
         timing: Timing,
     },
+    /// The path of `base`, timed by one table per moving leg.
+    Retimed {
+        base: Box<Trajectory>,
+        /// The base's leg each table times.
+        legs: Vec<usize>,
+        tables: Vec<Vec<Knot>>,
+    },
 }
 
 /// The object's motion over [start, end]: contiguous constant-acceleration segments
@@ -280,6 +309,7 @@ impl Trajectory {
         match &self.path {
             Path::Segments { segments, .. } => segments[0].from,
             Path::Waypoints { waypoints, .. } => waypoints[0].t,
+            Path::Retimed { tables, .. } => tables[0][0].t,
         }
     }
 
@@ -288,6 +318,7 @@ impl Trajectory {
         match &self.path {
             Path::Segments { segments, .. } => segments[segments.len() - 1].to,
             Path::Waypoints { waypoints, .. } => waypoints[waypoints.len() - 1].t,
+            Path::Retimed { tables, .. } => tables[tables.len() - 1].last().expect("2 knots").t,
         }
     }
 
@@ -310,6 +341,16 @@ impl Trajectory {
                     .partition_point(|w| w.t <= t)
                     .clamp(1, waypoints.len() - 1);
                 leg_state(&waypoints[k - 1], &waypoints[k], *timing, t)
+            }
+            Path::Retimed { base, legs, tables } => {
+                let i = tables
+                    .partition_point(|knots| knots[knots.len() - 1].t < t)
+                    .min(tables.len() - 1);
+                let (s, sd, sdd) = along(&tables[i], t);
+                ObjectState {
+                    t,
+                    ..base.legs()[legs[i]].state(s, sd, sdd)
+                }
             }
         })
     }
@@ -388,6 +429,23 @@ impl Trajectory {
                     .collect(),
                 timing: *timing,
             },
+            Path::Retimed { base, legs, tables } => Path::Retimed {
+                base: base.clone(),
+                legs: legs.clone(),
+                tables: tables
+                    .iter()
+                    .map(|knots| {
+                        knots
+                            .iter()
+                            .map(|k| Knot {
+                                t: k.t * kappa,
+                                s: k.s,
+                                sd: k.sd / kappa,
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            },
         };
         Trajectory { path }
     }
@@ -397,18 +455,272 @@ impl Trajectory {
 fn leg_state(a: &Waypoint, b: &Waypoint, timing: Timing, t: f64) -> ObjectState {
     let span = b.t - a.t;
     let (s, ds, dds) = timing.profile(((t - a.t) / span).clamp(0.0, 1.0));
-    let (ds, dds) = (ds / span, dds / (span * span));
+    ObjectState {
+        t,
+        ..line_state(a, b, s, ds / span, dds / (span * span))
+    }
+}
+
+/// The object on the straight line and fixed-axis turn from `a` to `b` at the fraction
+/// `s` of the way, moving along it at ṡ = `sd`, s̈ = `sdd`: X(s) is linear in s (CoM
+/// a + s·d, orientation exp(s·θ)·R_a), so velocity d·ṡ, ω = θ·ṡ, acceleration d·s̈,
+/// ω̇ = θ·s̈ (`t` is set to s).
+fn line_state(a: &Waypoint, b: &Waypoint, s: f64, sd: f64, sdd: f64) -> ObjectState {
     let d = b.pose.translation.vector - a.pose.translation.vector;
     // World-frame rotation from a to b: R_b = exp(θ) R_a.
     let theta = (b.pose.rotation * a.pose.rotation.inverse()).scaled_axis();
     ObjectState {
-        t,
+        t: s,
         position: a.pose.translation.vector + d * s,
         orientation: UnitQuaternion::from_scaled_axis(theta * s) * a.pose.rotation,
-        velocity: d * ds,
-        angular_velocity: theta * ds,
-        linear_acceleration: d * dds,
-        angular_acceleration: theta * dds,
+        velocity: d * sd,
+        angular_velocity: theta * sd,
+        linear_acceleration: d * sdd,
+        angular_acceleration: theta * sdd,
+    }
+}
+
+/// One knot of a retimed leg's timing table: at time `t` the path position is `s`,
+/// moving along the path at ṡ = `sd` (s̈ is constant from one knot to the next).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Knot {
+    /// Time (s).
+    pub t: f64,
+    /// Path position (the leg's parameter, [`PathLeg::range`]).
+    pub s: f64,
+    /// ṡ (1/s of the parameter).
+    pub sd: f64,
+}
+
+/// Relative tolerance on a timing table's s: its ends and the constant-s̈ identity.
+pub const KNOT_TOLERANCE: f64 = 1e-9;
+
+/// (s, ṡ, s̈) at `t` on a timing table: on [t_k, t_{k+1}], s̈ = (ṡ_{k+1} − ṡ_k)/Δt,
+/// s = s_k + ṡ_k·τ + ½s̈·τ², ṡ = ṡ_k + s̈·τ with τ = t − t_k.
+fn along(knots: &[Knot], t: f64) -> (f64, f64, f64) {
+    let k = knots
+        .partition_point(|x| x.t <= t)
+        .clamp(1, knots.len() - 1)
+        - 1;
+    let (a, b) = (knots[k], knots[k + 1]);
+    let sdd = (b.sd - a.sd) / (b.t - a.t);
+    let tau = (t - a.t).clamp(0.0, b.t - a.t);
+    (
+        a.s + a.sd * tau + 0.5 * sdd * tau * tau,
+        a.sd + sdd * tau,
+        sdd,
+    )
+}
+
+/// The checks of [`Trajectory::retimed`] on one table.
+fn check_knots(
+    table: usize,
+    knots: &[Knot],
+    range: (f64, f64),
+    rest: (f64, f64),
+    previous_end: Option<f64>,
+) -> Result<(), TrajectoryError> {
+    let bad = |knot, what, expected, found| {
+        Err(TrajectoryError::Knot {
+            table,
+            knot,
+            what,
+            expected,
+            found,
+        })
+    };
+    if knots.len() < 2 {
+        return bad(0, "knots in the table (at least)", 2.0, knots.len() as f64);
+    }
+    let tol = KNOT_TOLERANCE * (range.1 - range.0).abs().max(1.0);
+    let last = knots.len() - 1;
+    for (k, x) in knots.iter().enumerate() {
+        if !x.t.is_finite() {
+            return bad(k, "a finite time", 0.0, x.t);
+        }
+        if !(x.sd.is_finite() && x.sd >= 0.0) {
+            return bad(k, "ṡ finite and ≥ (lower bound)", 0.0, x.sd);
+        }
+        if k > 0 && x.t <= knots[k - 1].t {
+            return bad(k, "a time after the previous knot's", knots[k - 1].t, x.t);
+        }
+    }
+    if let Some(end) = previous_end
+        && (knots[0].t - end).abs() > TIME_TOLERANCE
+    {
+        return bad(0, "t where the previous table ends", end, knots[0].t);
+    }
+    if (knots[0].s - range.0).abs() > tol {
+        return bad(0, "s at the start of the leg", range.0, knots[0].s);
+    }
+    if (knots[last].s - range.1).abs() > tol {
+        return bad(last, "s at the end of the leg", range.1, knots[last].s);
+    }
+    if rest.0 == 0.0 && knots[0].sd != 0.0 {
+        return bad(0, "ṡ where the leg starts at rest", 0.0, knots[0].sd);
+    }
+    if rest.1 == 0.0 && knots[last].sd != 0.0 {
+        return bad(last, "ṡ where the leg ends at rest", 0.0, knots[last].sd);
+    }
+    for k in 0..last {
+        let (a, b) = (knots[k], knots[k + 1]);
+        let expected = a.s + 0.5 * (a.sd + b.sd) * (b.t - a.t);
+        if (b.s - expected).abs() > tol {
+            return bad(
+                k + 1,
+                "s = s_k + ½(ṡ_k + ṡ_k+1)·Δt (constant s̈)",
+                expected,
+                b.s,
+            );
+        }
+    }
+    Ok(())
+}
+
+/// An object speed at or below this (m/s, rad/s) is rest: the segment trajectories'
+/// integrated velocities leave rounding errors of order 1e-17 where they stop.
+pub const REST_SPEED: f64 = 1e-9;
+
+/// One leg of the object's geometric path X(s), the form time-optimal retiming works on:
+/// the object at path position s moving with ṡ, s̈ ([`PathLeg::state`]) has velocity
+/// X′(s)·ṡ and acceleration X′(s)·s̈ + X″(s)·ṡ² (angular alike).
+#[derive(Debug, Clone, Copy)]
+pub enum PathLeg<'a> {
+    /// From one waypoint to the next: s ∈ [0, 1] the fraction of the way, X′ = (d, θ),
+    /// X″ = 0.
+    Line {
+        /// Start of the leg.
+        from: Waypoint,
+        /// End of the leg.
+        to: Waypoint,
+    },
+    /// A segment trajectory as one leg, s the nominal time: X′(s) and X″(s) are the
+    /// nominal velocity and acceleration at t = s.
+    Timed {
+        /// The trajectory.
+        trajectory: &'a Trajectory,
+    },
+}
+
+impl PathLeg<'_> {
+    /// The range of s.
+    pub fn range(&self) -> (f64, f64) {
+        match self {
+            PathLeg::Line { .. } => (0.0, 1.0),
+            PathLeg::Timed { trajectory } => (trajectory.start(), trajectory.end()),
+        }
+    }
+
+    /// The leg's duration on the nominal timing (s).
+    pub fn nominal_duration(&self) -> f64 {
+        match self {
+            PathLeg::Line { from, to } => to.t - from.t,
+            PathLeg::Timed { trajectory } => trajectory.end() - trajectory.start(),
+        }
+    }
+
+    /// Whether the object moves on this leg at all (a waypoint repeated is a hold).
+    pub fn moves(&self) -> bool {
+        match self {
+            PathLeg::Line { from, to } => {
+                let d = to.pose.translation.vector - from.pose.translation.vector;
+                let turn = (to.pose.rotation * from.pose.rotation.inverse()).angle();
+                d.norm() > 0.0 || turn > 0.0
+            }
+            PathLeg::Timed { .. } => true,
+        }
+    }
+
+    /// ṡ at the start and at the end on the nominal timing: 0 where the object is at rest
+    /// (every waypoint leg), 1 for a segment trajectory that starts (ends) moving, whose
+    /// parameter is its time.
+    pub fn end_speeds(&self) -> (f64, f64) {
+        match self {
+            PathLeg::Line { .. } => (0.0, 0.0),
+            PathLeg::Timed { trajectory } => {
+                let moving = |t: f64| {
+                    trajectory.state_at(t).is_some_and(|s| {
+                        s.velocity.norm() > REST_SPEED || s.angular_velocity.norm() > REST_SPEED
+                    })
+                };
+                let speed = |t| if moving(t) { 1.0 } else { 0.0 };
+                (speed(trajectory.start()), speed(trajectory.end()))
+            }
+        }
+    }
+
+    /// The object at path position `s` (clamped to the range) moving with ṡ = `sd`,
+    /// s̈ = `sdd`; its `t` is s.
+    pub fn state(&self, s: f64, sd: f64, sdd: f64) -> ObjectState {
+        match self {
+            PathLeg::Line { from, to } => line_state(from, to, s.clamp(0.0, 1.0), sd, sdd),
+            PathLeg::Timed { trajectory } => {
+                let n = trajectory
+                    .state_at(s.clamp(trajectory.start(), trajectory.end()))
+                    .expect("clamped to the trajectory");
+                ObjectState {
+                    t: s,
+                    velocity: n.velocity * sd,
+                    angular_velocity: n.angular_velocity * sd,
+                    linear_acceleration: n.velocity * sdd + n.linear_acceleration * (sd * sd),
+                    angular_acceleration: n.angular_velocity * sdd
+                        + n.angular_acceleration * (sd * sd),
+                    ..n
+                }
+            }
+        }
+    }
+}
+
+impl Trajectory {
+    /// The geometric path, leg by leg: one [`PathLeg::Line`] per pair of successive
+    /// waypoints, or the whole segment trajectory as one [`PathLeg::Timed`].
+    pub fn legs(&self) -> Vec<PathLeg<'_>> {
+        match &self.path {
+            Path::Waypoints { waypoints, .. } => waypoints
+                .windows(2)
+                .map(|w| PathLeg::Line {
+                    from: w[0],
+                    to: w[1],
+                })
+                .collect(),
+            Path::Segments { .. } => vec![PathLeg::Timed { trajectory: self }],
+            Path::Retimed { base, .. } => base.legs(),
+        }
+    }
+
+    /// The path of `base` timed by `tables`, one per moving leg of it in order (a hold, a
+    /// waypoint repeated, takes no time): s(t) on each leg with constant s̈ between knots
+    /// ([`Knot`]), the object at X(s(t)) ([`PathLeg::state`]).
+    ///
+    /// Errors ([`TrajectoryError::TimingTables`], [`TrajectoryError::Knot`]): not one
+    /// table per moving leg; a table with fewer than 2 knots; times not increasing or
+    /// not contiguous from one table to the next; the first (last) s not the start (end)
+    /// of its leg; a ṡ negative or not finite; ṡ not 0 where the leg starts or ends at
+    /// rest; s_{k+1} − s_k ≠ ½(ṡ_k + ṡ_{k+1})·(t_{k+1} − t_k) (constant s̈).
+    pub fn retimed(base: Trajectory, tables: Vec<Vec<Knot>>) -> Result<Self, TrajectoryError> {
+        let all = base.legs();
+        let legs: Vec<usize> = (0..all.len()).filter(|&i| all[i].moves()).collect();
+        if tables.len() != legs.len() || legs.is_empty() {
+            return Err(TrajectoryError::TimingTables {
+                expected: legs.len(),
+                found: tables.len(),
+            });
+        }
+        let mut previous_end: Option<f64> = None;
+        for (table, (knots, &leg)) in tables.iter().zip(&legs).enumerate() {
+            let range = all[leg].range();
+            let rest = all[leg].end_speeds();
+            check_knots(table, knots, range, rest, previous_end)?;
+            previous_end = Some(knots[knots.len() - 1].t);
+        }
+        Ok(Trajectory {
+            path: Path::Retimed {
+                base: Box::new(base),
+                legs,
+                tables,
+            },
+        })
     }
 }
 
@@ -741,5 +1053,82 @@ mod waypoint_tests {
             }
             assert_eq!(n, traj.sample_times(0.05).count());
         }
+    }
+
+    /// A segment trajectory retimed by the identity timing s = t (ṡ = 1 at every knot)
+    /// is itself; timed twice as slow (s = t/2, ṡ = ½) it is [`Trajectory::slowed`] by 2.
+    #[test]
+    fn retimed_by_the_identity_is_the_trajectory_and_by_half_speed_is_slowed() {
+        let base = Trajectory::from_segments(
+            Isometry3::translation(0.1, -0.2, 0.3),
+            Vector3::new(0.2, 0.0, -0.1),
+            Vector3::new(0.3, -0.5, 0.8),
+            vec![Segment {
+                from: 0.0,
+                to: 0.7,
+                linear: Vector3::new(0.5, 0.1, 0.2),
+                angular: Vector3::new(1.0, 0.4, -0.3),
+            }],
+        )
+        .unwrap();
+        let (t0, t1) = (base.start(), base.end());
+        let knots = |kappa: f64| {
+            (0..=10)
+                .map(|k| {
+                    let s = t0 + (t1 - t0) * k as f64 / 10.0;
+                    Knot {
+                        t: t0 + kappa * (s - t0),
+                        s,
+                        sd: 1.0 / kappa,
+                    }
+                })
+                .collect::<Vec<_>>()
+        };
+        let same = Trajectory::retimed(base.clone(), vec![knots(1.0)]).unwrap();
+        let slow = Trajectory::retimed(base.clone(), vec![knots(2.0)]).unwrap();
+        let reference = base.slowed(2.0);
+        for k in 0..=40 {
+            let t = t0 + (t1 - t0) * k as f64 / 40.0;
+            let (a, b) = (same.state_at(t).unwrap(), base.state_at(t).unwrap());
+            assert!((a.position - b.position).norm() < 1e-12);
+            assert!((a.linear_acceleration - b.linear_acceleration).norm() < 1e-12);
+            assert!((a.angular_acceleration - b.angular_acceleration).norm() < 1e-12);
+            let t2 = t0 + 2.0 * (t - t0);
+            let (c, d) = (slow.state_at(t2).unwrap(), reference.state_at(t2).unwrap());
+            assert!((c.velocity - d.velocity).norm() < 1e-12);
+            assert!((c.angular_velocity - d.angular_velocity).norm() < 1e-12);
+            assert!((c.linear_acceleration - d.linear_acceleration).norm() < 1e-12);
+        }
+    }
+
+    /// A timing table whose s does not follow constant s̈ is refused, naming the knot.
+    #[test]
+    fn a_timing_table_off_constant_acceleration_is_refused() {
+        let a = Waypoint {
+            t: 0.0,
+            pose: Isometry3::identity(),
+        };
+        let b = Waypoint {
+            t: 1.0,
+            pose: Isometry3::translation(1.0, 0.0, 0.0),
+        };
+        let base = Trajectory::from_waypoints(vec![a, b], Timing::Quintic).unwrap();
+        let knot = |t, s, sd| Knot { t, s, sd };
+        // s̈ = 1 then −1: s(1) = ½, s(2) = 1.
+        let good = vec![
+            knot(0.0, 0.0, 0.0),
+            knot(1.0, 0.5, 1.0),
+            knot(2.0, 1.0, 0.0),
+        ];
+        assert!(Trajectory::retimed(base.clone(), vec![good]).is_ok());
+        let bad = vec![
+            knot(0.0, 0.0, 0.0),
+            knot(1.0, 0.6, 1.0),
+            knot(2.0, 1.0, 0.0),
+        ];
+        assert!(matches!(
+            Trajectory::retimed(base, vec![bad]),
+            Err(TrajectoryError::Knot { knot: 1, .. })
+        ));
     }
 }
