@@ -1,7 +1,7 @@
 //! `coarm check`: is the carry feasible for every arm and joint, and if not, why.
 
 use crate::report::{Table, num};
-use crate::{InputError, load_scene};
+use crate::{InputError, load_scene, ui};
 use coarm_carry::check::{IkFailures, Report, check};
 use coarm_carry::xi::{Shares, infeasibility_proof, shares};
 use serde_json::{Value, json};
@@ -36,7 +36,7 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         infeasible: proof,
     } = shares(&scene, &rigs)?;
     let total = scene.trajectory.sample_times(dt).count();
-    let bar = (std::io::stderr().is_terminal() && total > 2000)
+    let bar = (!ui::quiet() && std::io::stderr().is_terminal() && total > 2000)
         .then(|| indicatif::ProgressBar::new(total as u64));
     let packages = coarm_robot::PackagePath::with_environment(&args.package_path);
     let report = check(&scene, &rigs, &xi, dt, &packages, |done, _| {
@@ -48,7 +48,7 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         b.finish_and_clear();
     }
     for geometry in &report.unchecked_geometry {
-        eprintln!("warning: collision geometry not checked: {geometry}");
+        ui::warn(format_args!("collision geometry not checked: {geometry}"));
     }
     let mut violations = report.violations();
     if let Some(intervals) = &proof {
@@ -70,18 +70,18 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         .map(|a| a.name.as_str())
         .collect();
     if !contacts.is_empty() {
-        eprintln!(
+        ui::note(format_args!(
             "note: grasp.contact of {} is not modelled by check, which holds every grasp rigidly; `coarm compare` allocates within the friction cones",
             contacts.join(", ")
-        );
+        ));
     }
     if args.json {
         println!(
             "{}",
             serde_json::to_string_pretty(&to_json(&report, &violations)).expect("plain data")
         );
-    } else {
-        print!("{}", table(&report, &violations));
+    } else if !ui::quiet() {
+        ui::print(table(&report, &violations));
     }
     Ok(if feasible {
         ExitCode::SUCCESS
@@ -139,14 +139,6 @@ fn to_json(r: &Report, violations: &[String]) -> Value {
 }
 
 fn table(r: &Report, violations: &[String]) -> String {
-    let colour = std::io::stdout().is_terminal();
-    let paint = |code: &str, text: String| {
-        if colour {
-            format!("\x1b[{code}m{text}\x1b[0m")
-        } else {
-            text
-        }
-    };
     let mut out = format!("{}: {} samples, dt = {} s\n", r.scene, r.samples, r.dt);
     for a in &r.arms {
         out += &format!(
@@ -174,9 +166,9 @@ fn table(r: &Report, violations: &[String]) -> String {
         ]);
         for j in &a.joints {
             let use_ = match j.utilisation() {
-                Some(u) if u > 1.0 => paint("31", format!("{:.1} %", 100.0 * u)),
+                Some(u) if u > 1.0 => ui::paint(ui::BAD, format_args!("{:.1} %", 100.0 * u)),
                 Some(u) => format!("{:.1} %", 100.0 * u),
-                None => paint("33", "unchecked".into()),
+                None => ui::paint(ui::WARN, "unchecked"),
             };
             t.row(vec![
                 j.name.clone(),
@@ -222,10 +214,10 @@ fn table(r: &Report, violations: &[String]) -> String {
     if violations.is_empty() {
         out += &format!(
             "\n{}\n",
-            paint("32", "feasible: every joint stays within its limits".into())
+            ui::paint(ui::GOOD, "feasible: every joint stays within its limits")
         );
     } else {
-        out += &format!("\n{}\n", paint("31", "INFEASIBLE".into()));
+        out += &format!("\n{}\n", ui::paint(ui::BAD, "INFEASIBLE"));
         for v in violations {
             out += &format!("  - {v}\n");
         }

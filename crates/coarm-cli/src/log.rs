@@ -1,7 +1,7 @@
 //! `coarm log`: the carry as an MCAP file for Foxglove and Rerun, a Foxglove layout,
 //! and (cargo feature `rerun`) a native Rerun recording.
 
-use crate::{InputError, load_scene};
+use crate::{InputError, load_scene, ui};
 use coarm_log::{ArrowScale, LogError, LogOptions, Outputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,18 +92,26 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     match coarm_log::log_carry(&scene, &rigs, &xi, dt, &outputs, &options, &INTERRUPTED) {
         Ok(w) => {
             let kib = |b: u64| b as f64 / 1024.0;
-            println!(
+            ui::say(format_args!(
                 "{}: {} samples, {:.1} KiB in {:.2} s",
                 outputs.mcap.display(),
                 w.samples,
                 kib(w.mcap_bytes),
                 started.elapsed().as_secs_f64()
-            );
+            ));
             if let (Some(p), Some(b)) = (&outputs.layout, w.layout_bytes) {
-                println!("{}: Foxglove layout, {:.1} KiB", p.display(), kib(b));
+                ui::say(format_args!(
+                    "{}: Foxglove layout, {:.1} KiB",
+                    p.display(),
+                    kib(b)
+                ));
             }
             if let (Some(p), Some(b)) = (&outputs.rrd, w.rrd_bytes) {
-                println!("{}: Rerun recording, {:.1} KiB", p.display(), kib(b));
+                ui::say(format_args!(
+                    "{}: Rerun recording, {:.1} KiB",
+                    p.display(),
+                    kib(b)
+                ));
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -2,16 +2,19 @@
 
 mod check;
 mod compare;
+mod completions;
 mod distribute;
 mod internal;
 mod limits;
 mod log;
+mod man;
 mod report;
 mod robot;
 mod trace;
+mod ui;
 mod xi;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use coarm_carry::compare::CompareError;
 use coarm_carry::{CarryError, Rig};
 use coarm_scene::{Scene, SceneErrors};
@@ -25,6 +28,8 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    global: ui::Global,
 }
 
 #[derive(Subcommand)]
@@ -65,6 +70,10 @@ enum Command {
     Sweep(coarm_sweep::cli::Args),
     /// Print the JSON Schema of the scene format (for editors: completion and checks).
     Schema,
+    /// Print a shell's completion script: `coarm completions bash > ~/.local/share/bash-completion/completions/coarm`.
+    Completions(completions::Args),
+    /// Print the manual page coarm(1), or write one page per command into a folder.
+    Man(man::Args),
 }
 
 /// A failure the user can act on: printed on stderr, exit code 2.
@@ -87,13 +96,14 @@ fn validate(path: &Path) -> Result<(), InputError> {
         return Err(InputError(lines.join("\n")));
     }
     let robots = s.arms.iter().filter(|a| a.robot.is_some()).count();
-    println!(
-        "ok: {} ({} arms, {robots} with robots that reach their grasps; t = {} .. {} s)",
+    ui::say(format_args!(
+        "{}: {} ({} arms, {robots} with robots that reach their grasps; t = {} .. {} s)",
+        ui::paint(ui::GOOD, "ok"),
         s.name,
         s.arms.len(),
         s.trajectory.start(),
         s.trajectory.end()
-    );
+    ));
     Ok(())
 }
 
@@ -132,7 +142,9 @@ pub fn scene_xi(scene: &Scene) -> Result<Vec<f64>, InputError> {
 }
 
 fn main() -> ExitCode {
+    ui::apply_color_before_parsing(std::env::args_os());
     let cli = Cli::parse();
+    ui::apply(&cli.global);
     let result = match cli.command {
         Command::Validate { scene } => validate(&scene),
         Command::Distribute(args) => distribute::run(&args),
@@ -147,13 +159,16 @@ fn main() -> ExitCode {
         Command::Replay(args) => coarm_record::cli::run_replay(&args)
             .map(|_| ())
             .map_err(|e| InputError(e.to_string())),
-        Command::Sweep(args) => {
+        Command::Sweep(mut args) => {
+            args.quiet = ui::quiet();
             return exit(coarm_sweep::cli::run(args).map_err(|e| InputError(e.to_string())));
         }
         Command::Schema => {
             print!("{}", coarm_scene::json_schema());
             Ok(())
         }
+        Command::Completions(args) => completions::run(&args, Cli::command()),
+        Command::Man(args) => man::run(&args, Cli::command()),
     };
     exit(result.map(|()| ExitCode::SUCCESS))
 }
@@ -163,7 +178,7 @@ fn exit(result: Result<ExitCode, InputError>) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("{e}");
+            ui::error(e);
             ExitCode::from(2)
         }
     }

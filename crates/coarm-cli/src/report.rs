@@ -30,10 +30,10 @@ impl Table {
 
     /// The table as text, columns padded to their widest cell.
     pub fn render(&self) -> String {
-        let mut width: Vec<usize> = self.header.iter().map(|h| h.chars().count()).collect();
+        let mut width: Vec<usize> = self.header.iter().map(|h| visible_width(h)).collect();
         for row in &self.rows {
             for (w, cell) in width.iter_mut().zip(row) {
-                *w = (*w).max(cell.chars().count());
+                *w = (*w).max(visible_width(cell));
             }
         }
         let mut out = String::new();
@@ -41,12 +41,27 @@ impl Table {
             let line: Vec<String> = row
                 .iter()
                 .zip(&width)
-                .map(|(cell, w)| format!("{cell:>w$}"))
+                .map(|(cell, w)| format!("{}{cell}", " ".repeat(w - visible_width(cell))))
                 .collect();
             let _ = writeln!(out, "{}", line.join("  ").trim_end());
         }
         out
     }
+}
+
+/// The characters of `text` a terminal shows: without the ANSI styles (`ESC [ … m`)
+/// of [`crate::ui::paint`], which are dropped when colour is off.
+fn visible_width(text: &str) -> usize {
+    let mut width = 0;
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        if c == '\x1b' {
+            chars.by_ref().find(|&c| c == 'm');
+        } else {
+            width += 1;
+        }
+    }
+    width
 }
 
 /// A number for people: fixed decimals, and no "-0.000".
@@ -59,5 +74,19 @@ pub fn num(x: f64, decimals: usize) -> String {
         s.trim_start_matches('-').to_string()
     } else {
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn styled_cells_are_padded_by_the_width_they_show() {
+        let mut t = Table::new(&["use"]);
+        t.row(vec![crate::ui::paint(crate::ui::BAD, "120.0 %")]);
+        t.row(vec!["5.0 %".into()]);
+        let plain: String = anstream::adapter::strip_str(&t.render()).to_string();
+        assert_eq!(plain, "    use\n120.0 %\n  5.0 %\n");
     }
 }

@@ -56,6 +56,9 @@ pub struct Args {
     /// Sample step (s) (default: each row's `trajectory.dt`).
     #[arg(long, value_name = "DT")]
     pub dt: Option<f64>,
+    /// No progress bar and no summary (the binary's global `--quiet`).
+    #[arg(skip)]
+    pub quiet: bool,
 }
 
 /// `coarm sweep` subcommands.
@@ -83,6 +86,9 @@ static CANCEL: AtomicBool = AtomicBool::new(false);
 pub fn run(args: Args) -> Result<ExitCode, SweepError> {
     if let Some(Command::Merge(m)) = args.command {
         let rows = crate::merge::merge(&m.inputs, &m.output)?;
+        if args.quiet {
+            return Ok(ExitCode::SUCCESS);
+        }
         eprintln!(
             "{rows} rows from {} files in {}",
             m.inputs.len(),
@@ -153,10 +159,12 @@ pub fn run(args: Args) -> Result<ExitCode, SweepError> {
         shard,
         jobs,
         resume: args.resume,
-        progress: std::io::stderr().is_terminal(),
+        progress: !args.quiet && std::io::stderr().is_terminal(),
     };
     let done = run_job(job, &CANCEL)?;
-    eprint!("{}", done.summary.render());
+    if !args.quiet {
+        eprint!("{}", done.summary.render());
+    }
     if done.interrupted() {
         eprintln!(
             "interrupted after {} of {} rows: `--resume` goes on from there",
