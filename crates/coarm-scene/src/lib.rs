@@ -256,9 +256,12 @@ impl Scene {
     }
 }
 
-/// The JSON Schema of the scene format (draft 2020-12), for editors.
+/// The JSON Schema of the scene format, for editors. Draft 7: the newest draft that the
+/// TOML language servers (taplo, Even Better TOML) read; definitions under `definitions`.
 pub fn json_schema() -> String {
-    let schema = schemars::schema_for!(raw::RawScene);
+    let schema = schemars::generate::SchemaSettings::draft07()
+        .into_generator()
+        .into_root_schema_for::<raw::RawScene>();
     serde_json::to_string_pretty(&schema).expect("a schema serialises") + "\n"
 }
 
