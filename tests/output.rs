@@ -204,6 +204,7 @@ fn color_applies_to_every_command_and_to_the_help() {
     assert!(has_escapes(&help), "{}", text(&help));
     let help = coarm_env(&["check", "--help"], &[("NO_COLOR", "1")]);
     assert!(!has_escapes(&help));
+    assert!(text(&help).contains("--watch"), "{}", text(&help));
     // A bad --color value is a usage error naming the choices.
     let bad = coarm_env(&["check", &good, "--color", "sometimes"], &[]);
     assert_eq!(bad.status.code(), Some(2));
@@ -222,7 +223,7 @@ fn completions_for_each_shell_name_the_commands_and_their_options() {
         assert_eq!(out.status.code(), Some(0), "{shell}");
         let script = String::from_utf8(out.stdout).unwrap();
         assert!(script.contains(marker), "{shell}: {marker}");
-        for word in ["check", "validate", "quiet", "color"] {
+        for word in ["check", "validate", "watch", "quiet", "color"] {
             assert!(script.contains(word), "{shell}: {word}");
         }
     }
@@ -281,5 +282,5 @@ fn man_prints_roff_and_writes_a_page_per_command() {
         assert!(pages.iter().any(|x| x == p), "{p} in {pages:?}");
     }
     let check = std::fs::read_to_string(dir.path().join("coarm-check.1")).unwrap();
-    assert!(check.contains("\\-\\-json"), "{check}");
+    assert!(check.contains("\\-\\-watch"), "{check}");
 }

@@ -13,7 +13,9 @@ use std::process::ExitCode;
 #[derive(clap::Args)]
 pub struct Args {
     /// The scene file (TOML); every arm needs `urdf` and `tool`.
-    scene: PathBuf,
+    pub scene: PathBuf,
+    #[command(flatten)]
+    pub watch: crate::watch::Watch,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,

@@ -5,13 +5,14 @@ use crate::{InputError, load_scene, ui};
 use coarm_log::{ArrowScale, LogError, LogOptions, Outputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `coarm log`.
 #[derive(clap::Args)]
 pub struct Args {
     /// The scene file (TOML); every arm needs `urdf` and `tool`.
-    scene: PathBuf,
+    pub scene: PathBuf,
+    #[command(flatten)]
+    pub watch: crate::watch::Watch,
     /// The MCAP file to write (replaced only when the whole carry is written).
     #[arg(short = 'o', long = "output", value_name = "FILE.mcap")]
     output: PathBuf,
@@ -36,12 +37,6 @@ pub struct Args {
     #[arg(long, default_value_t = ArrowScale::default().moment)]
     moment_scale: f64,
 }
-
-/// Set by Ctrl-C; the log checks it before each sample.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// Exit code of a run stopped by Ctrl-C (128 + SIGINT).
-const EXIT_INTERRUPTED: u8 = 130;
 
 /// Runs `coarm log`: 0 written, 2 bad input (nothing written), 130 interrupted (nothing written).
 pub fn run(args: &Args) -> Result<ExitCode, InputError> {
@@ -70,8 +65,8 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     // A derived ξ policy is resolved as `coarm check` does; an infeasible carry is logged
     // with its best shares, so that it can be looked at.
     let xi = coarm_carry::xi::shares(&scene, &rigs)?.xi;
-    ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed))
-        .map_err(|e| InputError(format!("cannot handle Ctrl-C: {e}")))?;
+    // Set by Ctrl-C; the log checks it before each sample.
+    let interrupted = crate::interrupt::catch()?;
     let outputs = Outputs {
         mcap: args.output.clone(),
         layout: args.layout.clone(),
@@ -89,7 +84,7 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     };
     let started = std::time::Instant::now();
     let dt = args.dt.unwrap_or(scene.dt);
-    match coarm_log::log_carry(&scene, &rigs, &xi, dt, &outputs, &options, &INTERRUPTED) {
+    match coarm_log::log_carry(&scene, &rigs, &xi, dt, &outputs, &options, interrupted) {
         Ok(w) => {
             let kib = |b: u64| b as f64 / 1024.0;
             ui::say(format_args!(
@@ -117,7 +112,7 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         }
         Err(LogError::Interrupted) => {
             eprintln!("interrupted: nothing written");
-            Ok(ExitCode::from(EXIT_INTERRUPTED))
+            Ok(ExitCode::from(crate::interrupt::EXIT_CODE))
         }
         Err(e) => Err(InputError(e.to_string())),
     }

@@ -5,6 +5,7 @@ mod compare;
 mod completions;
 mod distribute;
 mod internal;
+mod interrupt;
 mod limits;
 mod log;
 mod man;
@@ -12,6 +13,7 @@ mod report;
 mod robot;
 mod trace;
 mod ui;
+mod watch;
 mod xi;
 
 use clap::{CommandFactory, Parser, Subcommand};
@@ -38,6 +40,8 @@ enum Command {
     Validate {
         /// The scene file (TOML).
         scene: PathBuf,
+        #[command(flatten)]
+        watch: watch::Watch,
     },
     /// The grasp wrenches of the paper's Eqs. (4)–(6) along the trajectory.
     Distribute(distribute::Args),
@@ -146,13 +150,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     ui::apply(&cli.global);
     let result = match cli.command {
-        Command::Validate { scene } => validate(&scene),
+        Command::Validate { scene, watch } => {
+            return watch::run(watch, &scene, || {
+                validate(&scene).map(|()| ExitCode::SUCCESS)
+            });
+        }
         Command::Distribute(args) => distribute::run(&args),
         Command::Internal(args) => internal::run(&args),
         Command::Trace(args) => trace::run(&args),
         Command::Robot(cmd) => robot::run(&cmd),
-        Command::Check(args) => return exit(check::run(&args)),
-        Command::Log(args) => return exit(log::run(&args)),
+        Command::Check(args) => return watch::run(args.watch, &args.scene, || check::run(&args)),
+        Command::Log(args) => return watch::run(args.watch, &args.scene, || log::run(&args)),
         Command::Xi(args) => xi::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Limits(args) => limits::run(&args),

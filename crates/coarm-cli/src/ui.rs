@@ -82,6 +82,9 @@ pub const BAD: Style = AnsiColor::Red.on_default().bold();
 /// Something not checked, or a warning.
 pub const WARN: Style = AnsiColor::Yellow.on_default();
 
+/// Separators and other scaffolding.
+pub const DIM: Style = Style::new().dimmed();
+
 /// `text` in `style` (escapes that `print`/`eprint` drop when colour is off).
 pub fn paint(style: Style, text: impl Display) -> String {
     format!("{style}{text}{style:#}")
