@@ -990,6 +990,126 @@ fn with_the_rerun_feature_rrd_writes_a_recording_beside_the_mcap() {
     assert!(bytes.len() > 10_000, "{} bytes", bytes.len());
 }
 
+#[cfg(not(feature = "rerun"))]
+#[test]
+fn without_the_rerun_feature_live_is_refused() {
+    for args in [
+        vec!["log", "--live"],
+        vec!["log", "--live", "rerun+http://127.0.0.1:9/proxy"],
+    ] {
+        let mut args: Vec<String> = args.into_iter().map(String::from).collect();
+        args.insert(1, scene("wang1997_board"));
+        let out = coarm(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--live") && err.contains("--features rerun"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn without_live_an_output_is_required() {
+    let out = coarm(&["log", &scene("wang1997_board")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--output"));
+}
+
+/// HTTP/2's client connection preface (RFC 9113 §3.4), which a gRPC client sends first.
+#[cfg(feature = "rerun")]
+const HTTP2_PREFACE: &[u8] = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n";
+
+/// The first bytes of the first connection on `listener` (within `common::RUN`) that
+/// sends any: coarm's reachability probe connects and closes without a byte.
+#[cfg(feature = "rerun")]
+fn first_bytes_of_a_connection(listener: &std::net::TcpListener) -> Vec<u8> {
+    use std::io::Read;
+    listener.set_nonblocking(true).unwrap();
+    let end = Instant::now() + common::RUN;
+    loop {
+        let conn = match listener.accept() {
+            Ok((c, _)) => c,
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock && Instant::now() < end => {
+                std::thread::sleep(Duration::from_millis(20));
+                continue;
+            }
+            Err(e) => panic!("no connection: {e}"),
+        };
+        conn.set_nonblocking(false).unwrap();
+        conn.set_read_timeout(Some(Duration::from_secs(30)))
+            .unwrap();
+        let mut bytes = Vec::new();
+        let _ = conn
+            .take(HTTP2_PREFACE.len() as u64)
+            .read_to_end(&mut bytes);
+        if !bytes.is_empty() {
+            return bytes;
+        }
+    }
+}
+
+#[cfg(feature = "rerun")]
+#[test]
+fn live_streams_over_grpc_to_the_given_viewer_and_again_on_each_save() {
+    // A listener in place of the viewer: it takes the connection and reads the gRPC
+    // client's first bytes, then closes (so the stream fails, and the watch goes on).
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(dir.path(), "wang1997_board", &[]);
+    let good = std::fs::read_to_string(&path).unwrap();
+    let mut w =
+        common::Watching::start(&["log", path.to_str().unwrap(), "--live", &url, "--dt", "0.1"]);
+    assert_eq!(first_bytes_of_a_connection(&listener), HTTP2_PREFACE);
+    drop(listener);
+    // No viewer took the stream: an error naming Rerun, and the watch goes on.
+    w.until("Rerun");
+    assert!(w.still_running());
+
+    let listener = std::net::TcpListener::bind(("127.0.0.1", port)).unwrap();
+    common::save(&path, &good.replacen("mass = 4.6 ", "mass = 9.2 ", 1));
+    w.until("── run 2: ");
+    assert_eq!(first_bytes_of_a_connection(&listener), HTTP2_PREFACE);
+}
+
+#[cfg(feature = "rerun")]
+#[test]
+fn live_to_an_address_where_no_viewer_listens_exits_2_naming_it() {
+    // A port just freed: nothing listens there.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    let out = coarm(&["log", &scene("wang1997_board"), "--live", &url]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&url) && err.contains("no Rerun viewer"),
+        "{err}"
+    );
+    let out = coarm(&["log", &scene("wang1997_board"), "--live", "rerun+http://"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("HOST:PORT"));
+}
+
+#[cfg(feature = "rerun")]
+#[test]
+fn live_without_a_viewer_and_without_rerun_on_path_exits_2_naming_it() {
+    let empty = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_coarm"))
+        .args(["log", &scene("wang1997_board"), "--live"])
+        .env("PATH", empty.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("rerun"), "{err}");
+}
+
 #[test]
 fn a_mesh_found_on_the_package_path_is_published_as_its_absolute_file_url() {
     // The PUMA 560's link_4 collision as package://forearm_meshes/meshes/link_4.stl, the

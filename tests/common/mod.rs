@@ -1,8 +1,11 @@
 //! Helpers shared by the end-to-end tests of the `coarm` binary.
 #![allow(dead_code)] // each test binary uses its own subset
 
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
+use std::time::{Duration, Instant};
 
 /// The repository root.
 pub const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -74,4 +77,124 @@ pub fn with_puma560(scene: &Path, urdf: &Path, dir: &Path, name: &str) -> PathBu
     let path = dir.join(name);
     std::fs::write(&path, text.replacen(&shipped, urdf.to_str().unwrap(), 1)).unwrap();
     path
+}
+
+/// How long one run may take in a debug build on a loaded machine.
+pub const RUN: Duration = Duration::from_secs(180);
+
+/// A `coarm … --watch` process, its stdout and stderr lines as they come; killed on drop.
+pub struct Watching {
+    child: Child,
+    lines: Receiver<String>,
+    seen: Vec<String>,
+}
+
+impl Watching {
+    pub fn start(args: &[&str]) -> Watching {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_coarm"))
+            .args(args)
+            .arg("--watch")
+            .env_remove("NO_COLOR")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("coarm starts");
+        let (tx, lines) = channel();
+        let out = child.stdout.take().unwrap();
+        let err = child.stderr.take().unwrap();
+        let tx2 = tx.clone();
+        std::thread::spawn(move || {
+            for l in BufReader::new(out).lines().map_while(Result::ok) {
+                let _ = tx.send(l);
+            }
+        });
+        std::thread::spawn(move || {
+            for l in BufReader::new(err).lines().map_while(Result::ok) {
+                let _ = tx2.send(l);
+            }
+        });
+        Watching {
+            child,
+            lines,
+            seen: Vec::new(),
+        }
+    }
+
+    /// Reads lines until one contains `text` and returns it; panics with all lines seen
+    /// after `RUN`.
+    pub fn until(&mut self, text: &str) -> String {
+        let end = Instant::now() + RUN;
+        loop {
+            match self
+                .lines
+                .recv_timeout(end.saturating_duration_since(Instant::now()))
+            {
+                Ok(l) => {
+                    self.seen.push(l.clone());
+                    if l.contains(text) {
+                        return l;
+                    }
+                }
+                Err(RecvTimeoutError::Timeout | RecvTimeoutError::Disconnected) => {
+                    panic!("no line with {text:?}; seen:\n{}", self.seen.join("\n"))
+                }
+            }
+        }
+    }
+
+    /// Reads lines until each of `texts` has been in one, in any order (stdout and
+    /// stderr come through separate pipes); returns those lines, in the order of `texts`.
+    pub fn until_all(&mut self, texts: &[&str]) -> Vec<String> {
+        let mut found: Vec<Option<String>> = vec![None; texts.len()];
+        let end = Instant::now() + RUN;
+        while found.iter().any(Option::is_none) {
+            let Ok(l) = self
+                .lines
+                .recv_timeout(end.saturating_duration_since(Instant::now()))
+            else {
+                panic!("not all of {texts:?}; seen:\n{}", self.seen.join("\n"))
+            };
+            self.seen.push(l.clone());
+            for (t, f) in texts.iter().zip(&mut found) {
+                if f.is_none() && l.contains(t) {
+                    *f = Some(l.clone());
+                }
+            }
+        }
+        found.into_iter().flatten().collect()
+    }
+
+    /// The lines that come within `quiet` (none expected).
+    pub fn drain_for(&mut self, quiet: Duration) -> Vec<String> {
+        let end = Instant::now() + quiet;
+        let mut more = Vec::new();
+        while let Ok(l) = self
+            .lines
+            .recv_timeout(end.saturating_duration_since(Instant::now()))
+        {
+            more.push(l);
+        }
+        more
+    }
+
+    pub fn still_running(&mut self) -> bool {
+        self.child.try_wait().unwrap().is_none()
+    }
+}
+
+impl Drop for Watching {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Saves `text` to `path` as editors do: a temporary file beside it, renamed over it,
+/// then its mode set: one save, several file events.
+pub fn save(path: &Path, text: &str) {
+    let tmp = path.with_extension("toml.swp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+    let mode = std::fs::metadata(path).unwrap().permissions();
+    std::fs::set_permissions(path, mode).unwrap();
 }

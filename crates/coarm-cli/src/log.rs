@@ -1,10 +1,11 @@
 //! `coarm log`: the carry as an MCAP file for Foxglove and Rerun, a Foxglove layout,
-//! and (cargo feature `rerun`) a native Rerun recording.
+//! and (cargo feature `rerun`) a native Rerun recording or a live stream to a viewer.
 
 use crate::{InputError, load_scene, ui};
 use coarm_log::{ArrowScale, LogError, LogOptions, Outputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
 
 /// Arguments of `coarm log`.
 #[derive(clap::Args)]
@@ -14,14 +15,25 @@ pub struct Args {
     #[command(flatten)]
     pub watch: crate::watch::Watch,
     /// The MCAP file to write (replaced only when the whole carry is written).
-    #[arg(short = 'o', long = "output", value_name = "FILE.mcap")]
-    output: PathBuf,
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "FILE.mcap",
+        required_unless_present = "live"
+    )]
+    output: Option<PathBuf>,
+    /// Stream the carry to a Rerun viewer as it is evaluated (needs `--features rerun`):
+    /// the viewer at URL (e.g. rerun+http://127.0.0.1:9876/proxy), or without URL the one
+    /// on Rerun's default port, started from `rerun` on PATH if none runs. With `--watch`,
+    /// every save streams a new recording.
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "")]
+    live: Option<String>,
     /// Also write a Foxglove layout: a 3D panel with every arm's URDF, torque and
     /// utilisation plots (Foxglove: Layouts → Import from file).
-    #[arg(long, value_name = "FILE.json")]
+    #[arg(long, value_name = "FILE.json", requires = "output")]
     layout: Option<PathBuf>,
     /// Also write a native Rerun recording (needs a coarm built with `--features rerun`).
-    #[arg(long, value_name = "FILE.rrd")]
+    #[arg(long, value_name = "FILE.rrd", requires = "output")]
     rrd: Option<PathBuf>,
     /// Sample step (s); default: the scene's `trajectory.dt`.
     #[arg(long)]
@@ -55,10 +67,15 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
             "--dt: expected a positive step (s), found {dt}"
         )));
     }
-    if args.rrd.is_some() && !coarm_log::RERUN {
-        return Err(InputError(
-            "--rrd: this coarm was built without Rerun; build it with `cargo build --release -p coarm-cli --features rerun`".into(),
-        ));
+    for (asked, option) in [
+        (args.rrd.is_some(), "--rrd"),
+        (args.live.is_some(), "--live"),
+    ] {
+        if asked && !coarm_log::RERUN {
+            return Err(InputError(format!(
+                "{option}: this coarm was built without Rerun; build it with `cargo build --release -p coarm-cli --features rerun`"
+            )));
+        }
     }
     let scene = load_scene(&args.scene)?;
     let rigs = coarm_carry::rigs(&scene)?;
@@ -67,11 +84,6 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     let xi = coarm_carry::xi::shares(&scene, &rigs)?.xi;
     // Set by Ctrl-C; the log checks it before each sample.
     let interrupted = crate::interrupt::catch()?;
-    let outputs = Outputs {
-        mcap: args.output.clone(),
-        layout: args.layout.clone(),
-        rrd: args.rrd.clone(),
-    };
     let options = LogOptions {
         arrows: ArrowScale {
             force: args.force_scale,
@@ -82,9 +94,37 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
             .to_vec(),
         ..LogOptions::default()
     };
-    let started = std::time::Instant::now();
     let dt = args.dt.unwrap_or(scene.dt);
-    match coarm_log::log_carry(&scene, &rigs, &xi, dt, &outputs, &options, interrupted) {
+    if let Some(mcap) = &args.output {
+        let outputs = Outputs {
+            mcap: mcap.clone(),
+            layout: args.layout.clone(),
+            rrd: args.rrd.clone(),
+        };
+        let code = write(&scene, &rigs, &xi, dt, &outputs, &options, interrupted)?;
+        if code != ExitCode::SUCCESS {
+            return Ok(code);
+        }
+    }
+    #[cfg(feature = "rerun")]
+    if let Some(url) = &args.live {
+        return stream(url, &scene, &rigs, &xi, dt, &options, interrupted);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the carry to `outputs`: 0 written, 130 interrupted (nothing written).
+fn write(
+    scene: &coarm_scene::Scene,
+    rigs: &[coarm_carry::Rig],
+    xi: &[f64],
+    dt: f64,
+    outputs: &Outputs,
+    options: &LogOptions,
+    interrupted: &AtomicBool,
+) -> Result<ExitCode, InputError> {
+    let started = std::time::Instant::now();
+    match coarm_log::log_carry(scene, rigs, xi, dt, outputs, options, interrupted) {
         Ok(w) => {
             let kib = |b: u64| b as f64 / 1024.0;
             ui::say(format_args!(
@@ -112,6 +152,48 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         }
         Err(LogError::Interrupted) => {
             eprintln!("interrupted: nothing written");
+            Ok(ExitCode::from(crate::interrupt::EXIT_CODE))
+        }
+        Err(e) => Err(InputError(e.to_string())),
+    }
+}
+
+/// Streams the carry to the viewer at `url` (`""`: the default one, spawned if need be):
+/// 0 sent, 130 interrupted.
+#[cfg(feature = "rerun")]
+fn stream(
+    url: &str,
+    scene: &coarm_scene::Scene,
+    rigs: &[coarm_carry::Rig],
+    xi: &[f64],
+    dt: f64,
+    options: &LogOptions,
+    interrupted: &AtomicBool,
+) -> Result<ExitCode, InputError> {
+    use coarm_log::live::{Viewer, stream_carry, viewer_stream};
+    let viewer = if url.is_empty() {
+        Viewer::Spawn
+    } else {
+        Viewer::Connect(url.to_string())
+    };
+    let started = std::time::Instant::now();
+    let rec = viewer_stream(&viewer, scene).map_err(|e| InputError(e.to_string()))?;
+    match stream_carry(rec, scene, rigs, xi, dt, options, interrupted) {
+        Ok(samples) => {
+            ui::say(format_args!(
+                "{}: {samples} samples streamed to {} in {:.2} s",
+                scene.name,
+                if url.is_empty() {
+                    "the Rerun viewer"
+                } else {
+                    url
+                },
+                started.elapsed().as_secs_f64()
+            ));
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(LogError::Interrupted) => {
+            eprintln!("interrupted: the stream stopped");
             Ok(ExitCode::from(crate::interrupt::EXIT_CODE))
         }
         Err(e) => Err(InputError(e.to_string())),

@@ -22,6 +22,8 @@
 
 pub mod frames;
 mod layout;
+#[cfg(feature = "rerun")]
+pub mod live;
 mod mcap_log;
 pub mod messages;
 mod output;

@@ -8,6 +8,9 @@ use coarm_scene::Scene;
 use nalgebra::{Isometry3, Vector3};
 use std::path::Path;
 
+/// The application id of coarm's recordings.
+pub const APPLICATION: &str = "coarm";
+
 /// Timeline of simulated time (s).
 const SIM_TIME: &str = "sim_time";
 
@@ -37,9 +40,20 @@ impl RrdLog {
         frames: &[ArmFrames],
         options: &LogOptions,
     ) -> Result<RrdLog, LogError> {
-        let rec = rerun::RecordingStreamBuilder::new("coarm")
+        let rec = rerun::RecordingStreamBuilder::new(APPLICATION)
             .save(path)
             .map_err(rerun_error)?;
+        RrdLog::to_stream(rec, scene, frames, options)
+    }
+
+    /// The carry logged to `rec` (a file, a viewer, memory), with the series names and
+    /// colours set once.
+    pub fn to_stream(
+        rec: rerun::RecordingStream,
+        scene: &Scene,
+        frames: &[ArmFrames],
+        options: &LogOptions,
+    ) -> Result<RrdLog, LogError> {
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
             .map_err(rerun_error)?;
         // One plot per arm and quantity, one line per joint.
@@ -134,7 +148,13 @@ impl RrdLog {
 
     /// Flushes the recording to its file and closes it.
     pub fn finish(self) -> Result<(), LogError> {
-        self.rec.flush_blocking().map_err(rerun_error)?;
+        self.finish_within(std::time::Duration::MAX)
+    }
+
+    /// Flushes the recording, waiting at most `timeout` (a viewer that does not take
+    /// the stream: an error), and closes it.
+    pub fn finish_within(self, timeout: std::time::Duration) -> Result<(), LogError> {
+        self.rec.flush_with_timeout(timeout).map_err(rerun_error)?;
         drop(self.rec);
         Ok(())
     }
