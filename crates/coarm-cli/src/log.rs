@@ -94,37 +94,55 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
             .to_vec(),
         ..LogOptions::default()
     };
-    let dt = args.dt.unwrap_or(scene.dt);
+    let carry = Carry {
+        scene: &scene,
+        rigs: &rigs,
+        xi: &xi,
+        dt: args.dt.unwrap_or(scene.dt),
+        options: &options,
+        interrupted,
+    };
     if let Some(mcap) = &args.output {
         let outputs = Outputs {
             mcap: mcap.clone(),
             layout: args.layout.clone(),
             rrd: args.rrd.clone(),
         };
-        let code = write(&scene, &rigs, &xi, dt, &outputs, &options, interrupted)?;
+        let code = write(&carry, &outputs)?;
         if code != ExitCode::SUCCESS {
             return Ok(code);
         }
     }
     #[cfg(feature = "rerun")]
     if let Some(url) = &args.live {
-        return stream(url, &scene, &rigs, &xi, dt, &options, interrupted);
+        return stream(&carry, url);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes the carry to `outputs`: 0 written, 130 interrupted (nothing written).
-fn write(
-    scene: &coarm_scene::Scene,
-    rigs: &[coarm_carry::Rig],
-    xi: &[f64],
+/// A carry ready to log: the scene, its arms and shares, the step, how to draw it, and
+/// the Ctrl-C flag the log looks at before each sample.
+struct Carry<'a> {
+    scene: &'a coarm_scene::Scene,
+    rigs: &'a [coarm_carry::Rig],
+    xi: &'a [f64],
     dt: f64,
-    outputs: &Outputs,
-    options: &LogOptions,
-    interrupted: &AtomicBool,
-) -> Result<ExitCode, InputError> {
+    options: &'a LogOptions,
+    interrupted: &'a AtomicBool,
+}
+
+/// Writes the carry to `outputs`: 0 written, 130 interrupted (nothing written).
+fn write(c: &Carry, outputs: &Outputs) -> Result<ExitCode, InputError> {
     let started = std::time::Instant::now();
-    match coarm_log::log_carry(scene, rigs, xi, dt, outputs, options, interrupted) {
+    match coarm_log::log_carry(
+        c.scene,
+        c.rigs,
+        c.xi,
+        c.dt,
+        outputs,
+        c.options,
+        c.interrupted,
+    ) {
         Ok(w) => {
             let kib = |b: u64| b as f64 / 1024.0;
             ui::say(format_args!(
@@ -150,26 +168,14 @@ fn write(
             }
             Ok(ExitCode::SUCCESS)
         }
-        Err(LogError::Interrupted) => {
-            eprintln!("interrupted: nothing written");
-            Ok(ExitCode::from(crate::interrupt::EXIT_CODE))
-        }
-        Err(e) => Err(InputError(e.to_string())),
+        Err(e) => failed(e, "nothing written"),
     }
 }
 
 /// Streams the carry to the viewer at `url` (`""`: the default one, spawned if need be):
 /// 0 sent, 130 interrupted.
 #[cfg(feature = "rerun")]
-fn stream(
-    url: &str,
-    scene: &coarm_scene::Scene,
-    rigs: &[coarm_carry::Rig],
-    xi: &[f64],
-    dt: f64,
-    options: &LogOptions,
-    interrupted: &AtomicBool,
-) -> Result<ExitCode, InputError> {
+fn stream(c: &Carry, url: &str) -> Result<ExitCode, InputError> {
     use coarm_log::live::{Viewer, stream_carry, viewer_stream};
     let viewer = if url.is_empty() {
         Viewer::Spawn
@@ -177,12 +183,12 @@ fn stream(
         Viewer::Connect(url.to_string())
     };
     let started = std::time::Instant::now();
-    let rec = viewer_stream(&viewer, scene).map_err(|e| InputError(e.to_string()))?;
-    match stream_carry(rec, scene, rigs, xi, dt, options, interrupted) {
+    let rec = viewer_stream(&viewer, c.scene).map_err(|e| InputError(e.to_string()))?;
+    match stream_carry(rec, c.scene, c.rigs, c.xi, c.dt, c.options, c.interrupted) {
         Ok(samples) => {
             ui::say(format_args!(
                 "{}: {samples} samples streamed to {} in {:.2} s",
-                scene.name,
+                c.scene.name,
                 if url.is_empty() {
                     "the Rerun viewer"
                 } else {
@@ -192,10 +198,17 @@ fn stream(
             ));
             Ok(ExitCode::SUCCESS)
         }
-        Err(LogError::Interrupted) => {
-            eprintln!("interrupted: the stream stopped");
+        Err(e) => failed(e, "the stream stopped"),
+    }
+}
+
+/// A log that stopped: 130 after Ctrl-C (saying what became of the output), else bad input.
+fn failed(e: LogError, outcome: &str) -> Result<ExitCode, InputError> {
+    match e {
+        LogError::Interrupted => {
+            eprintln!("interrupted: {outcome}");
             Ok(ExitCode::from(crate::interrupt::EXIT_CODE))
         }
-        Err(e) => Err(InputError(e.to_string())),
+        e => Err(InputError(e.to_string())),
     }
 }

@@ -49,12 +49,12 @@ fn every_sample_reaches_the_stream_with_each_arm_and_the_object() {
                 "{path} in {rows:?}"
             );
         }
-        let path = format!("/torque/{}", arm.name);
-        assert_eq!(
-            rows.get(&path).copied(),
-            Some(expected as usize),
-            "{path} in {rows:?}"
-        );
+        // The plots: one row per sample, and one static row naming the joints' series.
+        for what in ["torque", "utilization"] {
+            let path = format!("/{what}/{}", arm.name);
+            let found = rows.get(&path).copied();
+            assert_eq!(found, Some(expected as usize + 1), "{path} in {rows:?}");
+        }
     }
     assert_eq!(
         rows.get("/world/object").copied(),
