@@ -206,7 +206,8 @@ fn robot_problems_exit_2_with_the_arm_located() {
             "far",
             &[("xyz = [0.0, -1.2, -0.22]", "xyz = [0.0, -1.9, -0.22]")],
             &[
-                ":31:1: arm \"adept1\" cannot reach its grasp at t = 0 s",
+                // Line 32 of scenes/wang1997_board.toml: the adept1 `[[arm]]`.
+                ":32:1: arm \"adept1\" cannot reach its grasp at t = 0 s",
                 "unreachable",
             ],
         ),
