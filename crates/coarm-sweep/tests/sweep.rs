@@ -442,11 +442,11 @@ fn missing_keys_and_invalid_values_are_rows_with_located_messages() {
         message.contains("arm.puma560.grasp.L has 3 entries, found index 3"),
         "{message}"
     );
-    // Line 15 of the scene: `mass = 30.0`.
+    // Line 16 of the scene (after its `#:schema` line): `mass = 30.0`.
     let (verdict, message) = row("object.mass=-1");
     assert_eq!(verdict, "invalid");
     assert!(
-        message.starts_with(&format!("{file}:15:")) && message.contains("object.mass"),
+        message.starts_with(&format!("{file}:16:")) && message.contains("object.mass"),
         "{message}"
     );
     let (verdict, message) = row("object.mass=heavy");
