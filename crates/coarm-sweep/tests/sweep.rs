@@ -451,7 +451,7 @@ fn missing_keys_and_invalid_values_are_rows_with_located_messages() {
     );
     let (verdict, message) = row("object.mass=heavy");
     assert_eq!(verdict, "invalid");
-    assert!(message.starts_with(&format!("{file}:15:")), "{message}");
+    assert!(message.starts_with(&format!("{file}:16:")), "{message}");
     // A key the file leaves out is added, and the scene says it cannot be there.
     let (verdict, message) = row("object.mas=1");
     assert_eq!(verdict, "invalid");
