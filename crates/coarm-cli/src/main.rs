@@ -2,19 +2,24 @@
 
 mod check;
 mod compare;
+mod completions;
 mod distribute;
 mod internal;
+mod interrupt;
 mod limits;
 mod log;
 mod new;
 mod place;
+mod man;
 mod report;
 mod retime;
 mod robot;
 mod trace;
+mod ui;
+mod watch;
 mod xi;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use coarm_carry::compare::CompareError;
 use coarm_carry::{CarryError, Rig};
 use coarm_scene::{Scene, SceneErrors};
@@ -28,6 +33,8 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    global: ui::Global,
 }
 
 #[derive(Subcommand)]
@@ -36,6 +43,8 @@ enum Command {
     Validate {
         /// The scene file (TOML).
         scene: PathBuf,
+        #[command(flatten)]
+        watch: watch::Watch,
     },
     /// The grasp wrenches of the paper's Eqs. (4)–(6) along the trajectory.
     Distribute(distribute::Args),
@@ -82,6 +91,10 @@ enum Command {
     New(new::Args),
     /// Print the JSON Schema of the scene format (for editors: completion and checks).
     Schema,
+    /// Print a shell's completion script: `coarm completions bash > ~/.local/share/bash-completion/completions/coarm`.
+    Completions(completions::Args),
+    /// Print the manual page coarm(1), or write one page per command into a folder.
+    Man(man::Args),
 }
 
 /// A failure the user can act on: printed on stderr, exit code 2.
@@ -111,13 +124,14 @@ fn validate(path: &Path) -> Result<(), InputError> {
         }
     }
     let robots = s.arms.iter().filter(|a| a.robot.is_some()).count();
-    println!(
-        "ok: {} ({} arms, {robots} with robots that reach their grasps; t = {} .. {} s)",
+    ui::say(format_args!(
+        "{}: {} ({} arms, {robots} with robots that reach their grasps; t = {} .. {} s)",
+        ui::paint(ui::GOOD, "ok"),
         s.name,
         s.arms.len(),
         s.trajectory.start(),
         s.trajectory.end()
-    );
+    ));
     Ok(())
 }
 
@@ -156,15 +170,21 @@ pub fn scene_xi(scene: &Scene) -> Result<Vec<f64>, InputError> {
 }
 
 fn main() -> ExitCode {
+    ui::apply_color_before_parsing(std::env::args_os());
     let cli = Cli::parse();
+    ui::apply(&cli.global);
     let result = match cli.command {
-        Command::Validate { scene } => validate(&scene),
+        Command::Validate { scene, watch } => {
+            return watch::run(watch, &scene, || {
+                validate(&scene).map(|()| ExitCode::SUCCESS)
+            });
+        }
         Command::Distribute(args) => distribute::run(&args),
         Command::Internal(args) => internal::run(&args),
         Command::Trace(args) => trace::run(&args),
         Command::Robot(cmd) => robot::run(&cmd),
-        Command::Check(args) => return exit(check::run(&args)),
-        Command::Log(args) => return exit(log::run(&args)),
+        Command::Check(args) => return watch::run(args.watch, &args.scene, || check::run(&args)),
+        Command::Log(args) => return watch::run(args.watch, &args.scene, || log::run(&args)),
         Command::Xi(args) => xi::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Limits(args) => limits::run(&args),
@@ -172,7 +192,8 @@ fn main() -> ExitCode {
         Command::Replay(args) => coarm_record::cli::run_replay(&args)
             .map(|_| ())
             .map_err(|e| InputError(e.to_string())),
-        Command::Sweep(args) => {
+        Command::Sweep(mut args) => {
+            args.quiet = ui::quiet();
             return exit(coarm_sweep::cli::run(args).map_err(|e| InputError(e.to_string())));
         }
         Command::Place(args) => return exit(place::run(&args)),
@@ -181,6 +202,8 @@ fn main() -> ExitCode {
             print!("{}", coarm_scene::json_schema());
             Ok(())
         }
+        Command::Completions(args) => completions::run(&args, Cli::command()),
+        Command::Man(args) => man::run(&args, Cli::command()),
     };
     exit(result.map(|()| ExitCode::SUCCESS))
 }
@@ -190,7 +213,7 @@ fn exit(result: Result<ExitCode, InputError>) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("{e}");
+            ui::error(e);
             ExitCode::from(2)
         }
     }
