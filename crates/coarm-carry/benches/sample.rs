@@ -49,7 +49,10 @@ fn paper_sample(c: &mut Criterion) {
                 rig.model
                     .frame_jacobian(&mut data[i], q, rig.tool, &mut jac[i])
                     .expect("jacobian");
-                let tau = rig.model.rnea(&mut data[i], q, qd, qdd, &g, None).expect("rnea");
+                let tau = rig
+                    .model
+                    .rnea(&mut data[i], q, qd, qdd, &g, None)
+                    .expect("rnea");
                 sum += tau[0] + jac[i][(0, 0)];
             }
             k += 1;

@@ -56,11 +56,13 @@ pub fn check_reach_at_start(scene: &Scene) -> Vec<CarryError> {
                 Err(e) => return Some(e),
             };
             let mut data = rig.model.new_data();
+            let mut q = rig.q0.clone();
             rig.reach(
                 &mut data,
                 &grasp_pose(&object, &arm.grasp),
                 rig.q0.as_slice(),
                 t,
+                &mut q,
             )
             .err()
         })

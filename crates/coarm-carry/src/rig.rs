@@ -1,7 +1,7 @@
 //! An arm of the scene with its robot model loaded and its grasp frame located.
 
 use crate::{ArmRef, CarryError};
-use coarm_robot::{ChainSpec, Data, FrameId, IkOptions, IkSolution, Model, RobotError};
+use coarm_robot::{ChainSpec, Data, FrameId, IkOptions, IkSolver, Model, RobotError};
 use coarm_scene::{Arm, Location};
 use nalgebra::{DVector, Isometry3};
 
@@ -22,9 +22,9 @@ pub struct Rig {
     pub tool: FrameId,
     /// Grasp frame e_i in the tool link's frame.
     pub tool_offset: Isometry3<f64>,
-    /// The IK task: the full pose for 6 joints or more; position and yaw (the four task
-    /// rows of a SCARA) for fewer.
-    pub ik: IkOptions,
+    /// The IK of the tool frame: the full pose for 6 joints or more; position and yaw (the
+    /// four task rows of a SCARA) for fewer. Closed form where the chain has one.
+    pub ik: IkSolver,
     /// IK starting point of the first sample: the scene's `q0`, or each joint at the
     /// middle of its range (0 where a joint has no range).
     pub q0: DVector<f64>,
@@ -88,11 +88,12 @@ impl Rig {
                 }),
             ),
         };
-        let ik = if n >= 6 {
+        let options = if n >= 6 {
             IkOptions::full_pose()
         } else {
             IkOptions::position_and_yaw()
         };
+        let ik = model.ik_solver(tool, &options).map_err(robot_error)?;
         Ok(Rig {
             name: arm.name.clone(),
             location: arm.location.clone(),
@@ -105,21 +106,23 @@ impl Rig {
     }
 
     /// Joint positions that put grasp frame e_i at `grasp` (world), by IK from `q_start`,
-    /// and the tool pose they give (`data` holds their kinematics). A masked IK (fewer
-    /// than 6 joints) leaves rows free: the orientation they leave is checked too, so a
-    /// SCARA asked to tilt its tool is told it cannot follow.
+    /// into `q`; returns the IK iterations (0 for the closed form) and the tool pose they
+    /// give (`data` holds their kinematics). Allocates nothing when the closed form solves.
+    /// A masked IK (fewer than 6 joints) leaves rows free: the orientation they leave is
+    /// checked too, so a SCARA asked to tilt its tool is told it cannot follow.
     pub fn reach(
         &self,
         data: &mut Data,
         grasp: &Isometry3<f64>,
         q_start: &[f64],
         t: f64,
-    ) -> Result<(IkSolution, Isometry3<f64>), CarryError> {
+        q: &mut DVector<f64>,
+    ) -> Result<(usize, Isometry3<f64>), CarryError> {
         let target = grasp * self.tool_offset.inverse();
         let arm = || ArmRef::new(&self.name, &self.location);
-        let sol = self
-            .model
-            .inverse_kinematics(data, self.tool, &target, q_start, &self.ik)
+        let iterations = self
+            .ik
+            .solve_into(&self.model, data, &target, q_start, q.as_mut_slice())
             .map_err(|failure| CarryError::Unreachable {
                 arm: arm(),
                 t,
@@ -140,7 +143,7 @@ impl Rig {
                 residual: tilt,
             });
         }
-        Ok((sol, reached))
+        Ok((iterations, reached))
     }
 
     /// Number of joints.

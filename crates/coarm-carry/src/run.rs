@@ -42,7 +42,7 @@ pub struct ArmSample {
     pub structural: Wrench,
     /// Smallest singular value of the task Jacobian (when singularity tracking is on).
     pub sigma_min: Option<f64>,
-    /// IK iterations used.
+    /// IK iterations used (0 when the arm's closed-form IK solved).
     pub ik_iterations: usize,
     /// An IK failure at this sample.
     pub ik_failure: Option<IkIssue>,
@@ -90,6 +90,8 @@ pub struct Run<'c> {
     scene: &'c Scene,
     rigs: &'c [Rig],
     grasps: Vec<Grasp>,
+    /// Per arm, grasp frame e_i in the object frame.
+    grasp_local: Vec<Isometry3<f64>>,
     xi: Vec<f64>,
     /// Per arm, the world-axes grasp wrench for ξ_i = 1.
     unit: Vec<Wrench>,
@@ -143,6 +145,7 @@ impl<'c> Run<'c> {
             scene,
             rigs,
             grasps: scene.grasps(),
+            grasp_local: scene.grasps().iter().map(grasp_in_object).collect(),
             xi: xi.to_vec(),
             unit: vec![Wrench::default(); m],
             work,
@@ -242,7 +245,7 @@ impl<'c> Run<'c> {
                 out,
                 Inputs {
                     state,
-                    grasp: &self.grasps[i],
+                    grasp: &self.grasp_local[i],
                     xi: self.xi[i],
                     unit: &self.unit[i],
                     gravity: &scene.gravity,
@@ -259,7 +262,8 @@ impl<'c> Run<'c> {
 
 struct Inputs<'a> {
     state: &'a ObjectState,
-    grasp: &'a Grasp,
+    /// Grasp frame e_i in the object frame.
+    grasp: &'a Isometry3<f64>,
     xi: f64,
     /// Full-load wrench at the grasp origin, world axes.
     unit: &'a Wrench,
@@ -271,11 +275,15 @@ struct Inputs<'a> {
 /// The pose of grasp frame e_i in world: origin at the CoM plus R_c L_i, axes R_c R_icᵀ
 /// (R_ic maps object vectors into e_i, so e_i's orientation in the object is R_icᵀ).
 pub fn grasp_pose(object: &Isometry3<f64>, grasp: &Grasp) -> Isometry3<f64> {
-    let local = Isometry3::from_parts(
+    object * grasp_in_object(grasp)
+}
+
+/// The pose of grasp frame e_i in the object frame: origin L_i, axes R_icᵀ.
+fn grasp_in_object(grasp: &Grasp) -> Isometry3<f64> {
+    Isometry3::from_parts(
         Translation3::from(grasp.offset()),
         nalgebra::UnitQuaternion::from_rotation_matrix(&grasp.rotation().inverse()),
-    );
-    object * local
+    )
 }
 
 /// One arm at one sample: IK, joint rates and accelerations, torques.
@@ -285,7 +293,7 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
         w.advance_seed(s.t, out);
     }
     w.t_prev = s.t;
-    reach_grasp(rig, w, out, &grasp_pose(&s.pose(), x.grasp), s.t, x.first)?;
+    reach_grasp(rig, w, out, &(s.pose() * x.grasp), s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;
     rig.model
         .frame_jacobian(&mut w.data, out.q.as_slice(), rig.tool, &mut w.jac)
@@ -331,11 +339,10 @@ fn reach_grasp(
     t: f64,
     first: bool,
 ) -> Result<(), CarryError> {
-    match rig.reach(&mut w.data, grasp, w.q_guess.as_slice(), t) {
-        Ok((sol, tool)) => {
-            out.ik_iterations = sol.iterations;
+    match rig.reach(&mut w.data, grasp, w.q_guess.as_slice(), t, &mut out.q) {
+        Ok((iterations, tool)) => {
+            out.ik_iterations = iterations;
             out.ik_failure = None;
-            out.q.copy_from(&sol.q);
             out.tool_pose = tool;
         }
         Err(CarryError::Unreachable { failure, .. })
@@ -377,7 +384,7 @@ fn follow_grasp(
         what,
         residual,
     };
-    let task = Task::new(&w.jac, &rig.ik.mask);
+    let task = Task::new(&w.jac, &rig.ik.options().mask);
     let residual = task.solve(&twist, &mut out.qd);
     if residual > MOTION_TOLERANCE * (1.0 + twist.norm()) && out.ik_failure.is_none() {
         return Err(cannot(
@@ -441,7 +448,7 @@ fn load_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: &Inputs) -> Result<
     };
     out.sigma_min = x
         .singularity
-        .then(|| smallest_singular_value(&w.jac, &rig.ik.mask));
+        .then(|| smallest_singular_value(&w.jac, &rig.ik.options().mask));
     Ok(())
 }
 

@@ -164,8 +164,29 @@ struct Task<'a> {
     opt: &'a IkOptions,
 }
 
-fn norms(e: &Vector6<f64>) -> (f64, f64) {
+/// Norms of the position and orientation parts of a task error.
+pub(crate) fn norms(e: &Vector6<f64>) -> (f64, f64) {
     (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
+}
+
+/// The task error e = (p* − p, log(R* Rᵀ)) of a frame at (r, o) against the target
+/// (rot, pos), zero on the rows `mask` leaves out.
+pub(crate) fn masked_error(
+    mask: &[bool; 6],
+    rot: &Matrix3<f64>,
+    pos: &Vector3<f64>,
+    r: &Matrix3<f64>,
+    o: &Vector3<f64>,
+) -> Vector6<f64> {
+    let dp = pos - o;
+    let dr = rotation_log(&(rot * r.transpose()));
+    let mut e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
+    for (k, &on) in mask.iter().enumerate() {
+        if !on {
+            e[k] = 0.0;
+        }
+    }
+    e
 }
 
 /// True if a rotational joint's range spans a full turn, so q ± 2π stays inside it.
@@ -358,15 +379,7 @@ impl Model {
     fn ik_error(&self, kin: &mut Kin, q: &[f64], task: &Task<'_>) -> Vector6<f64> {
         self.fk_bodies(kin, q);
         let (r, o) = self.frame_world(kin, task.frame);
-        let dp = task.pos - o;
-        let dr = rotation_log(&(task.rot * r.transpose()));
-        let mut e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
-        for (k, &on) in task.opt.mask.iter().enumerate() {
-            if !on {
-                e[k] = 0.0;
-            }
-        }
-        e
+        masked_error(&task.opt.mask, &task.rot, &task.pos, &r, &o)
     }
 
     /// Masked Jacobian at the current kinematics.

@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod checks;
+mod closed_form;
 mod collision;
 mod data;
 mod drives;
@@ -32,12 +33,14 @@ mod dynamics;
 mod error;
 mod geometry;
 mod ik;
+mod ik_solver;
 mod inertia;
 mod kinematics;
 mod mesh;
 mod mimic;
 mod model;
 mod reduce;
+mod subproblems;
 mod urdf;
 mod xml_filter;
 
@@ -49,6 +52,7 @@ pub use drives::{DRAKE_NAMESPACE, Drive, REST_ACCELERATION, REST_RATE, sliding_d
 pub use error::RobotError;
 pub use geometry::rotation_log;
 pub use ik::{IkFailure, IkFailureKind, IkOptions, IkSolution};
+pub use ik_solver::IkSolver;
 pub use mesh::{
     MeshError, PACKAGE_PATH_ENV, PACKAGE_SEARCH_DEPTH, PackagePath, ROS_PACKAGE_PATH_ENV, file_url,
     mesh_hull, mesh_vertices, resolve_mesh,

@@ -1,0 +1,348 @@
+//! Closed-form inverse kinematics for two kinematic structures, recognised from the joint
+//! axes at q = 0 (never from a robot's name):
+//!
+//! - six revolute joints whose first two axes meet and whose last three meet in one
+//!   point (the PUMA type: a shoulder and a spherical wrist; Pieper 1968), full pose;
+//! - three revolute joints and one prismatic joint, all parallel (a SCARA), position and
+//!   yaw about that common direction.
+//!
+//! Both are written as products of exponentials, T(q) = e^{ξ1 q1} ⋯ e^{ξn qn} M (Brockett
+//! 1984), and solved by the Paden–Kahan subproblems ([`crate::subproblems`]). Everything
+//! here is in the robot's root frame, so a change of base placement keeps it valid.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::model::{FrameId, Model, Motion};
+use crate::subproblems::{rotate_onto, rotate_onto_about_two, rotate_to_distance, rotation};
+
+/// A joint axis at q = 0, root frame: a point on it and its unit direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Line {
+    point: Vector3<f64>,
+    dir: Vector3<f64>,
+}
+
+/// Lines closer than this (m) meet; directions closer than this (rad) are parallel.
+const MEET: f64 = 1e-9;
+
+impl Line {
+    /// The point where two non-parallel lines meet, if they do (within [`MEET`]).
+    fn meet(&self, other: &Line) -> Option<Vector3<f64>> {
+        let n = self.dir.cross(&other.dir);
+        let n2 = n.norm_squared();
+        if n2 < MEET * MEET {
+            return None;
+        }
+        let d = other.point - self.point;
+        if n.dot(&d).abs() / n2.sqrt() > MEET {
+            return None;
+        }
+        // Closest point on self: s with (d − s a) ⟂ b × n … solved by the cross products.
+        let s = d.cross(&other.dir).dot(&n) / n2;
+        Some(self.point + self.dir * s)
+    }
+
+    /// Distance of a point from the line.
+    fn distance(&self, p: &Vector3<f64>) -> f64 {
+        (p - self.point).cross(&self.dir).norm()
+    }
+
+    fn parallel(&self, other: &Line) -> bool {
+        self.dir.cross(&other.dir).norm() < MEET
+    }
+}
+
+/// The tool frame's pose at q = 0 (M), root frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Home {
+    rot: Matrix3<f64>,
+    pos: Vector3<f64>,
+}
+
+/// A closed-form solvable arm, with its geometry at q = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum ClosedForm {
+    /// The PUMA type: axes 1 and 2 meet at the shoulder, axes 4, 5, 6 at the wrist centre.
+    Wrist {
+        axes: [Line; 6],
+        shoulder: Vector3<f64>,
+        centre: Vector3<f64>,
+        home: Home,
+    },
+    /// A SCARA: revolute joints `revolute` and prismatic joint `prismatic`, all along `up`.
+    Scara {
+        axes: [Line; 4],
+        revolute: [usize; 3],
+        prismatic: usize,
+        up: Vector3<f64>,
+        home: Home,
+    },
+}
+
+/// At most 8 solutions (2 shoulder × 2 elbow × 2 wrist), `len` of them valid.
+pub(crate) struct Candidates {
+    pub q: [[f64; 6]; 8],
+    pub len: usize,
+}
+
+impl Candidates {
+    fn push(&mut self, q: [f64; 6]) {
+        self.q[self.len] = q;
+        self.len += 1;
+    }
+}
+
+/// The task rows a SCARA's closed form solves: position and yaw.
+const POSITION_AND_YAW: [bool; 6] = [true, true, true, false, false, true];
+
+impl ClosedForm {
+    /// The closed form of `model`'s chain to `frame` for the task rows `mask`, if its
+    /// structure has one: a serial chain without mimic joints whose every joint moves
+    /// `frame`, of one of the two structures above.
+    pub(crate) fn detect(model: &Model, frame: FrameId, mask: &[bool; 6]) -> Option<ClosedForm> {
+        let n = model.dof();
+        let placement = model.frames.get(frame.0)?.placement;
+        let serial = model.coupling.is_none()
+            && model.bodies.len() == n + 1
+            && model
+                .bodies
+                .iter()
+                .enumerate()
+                .skip(1)
+                .all(|(b, body)| body.parent == b - 1)
+            && placement.body == n;
+        if !serial {
+            return None;
+        }
+        let motions: Vec<Motion> = model.bodies[1..].iter().map(|b| b.motion).collect();
+        let (lines, home) = root_geometry(model, frame);
+        if n == 6 && *mask == [true; 6] && motions.iter().all(|m| *m == Motion::Revolute) {
+            let axes: [Line; 6] = lines.try_into().ok()?;
+            let shoulder = axes[0].meet(&axes[1])?;
+            let centre = axes[3].meet(&axes[4])?;
+            if axes[5].distance(&centre) > MEET || axes[4].parallel(&axes[5]) {
+                return None;
+            }
+            return Some(ClosedForm::Wrist {
+                axes,
+                shoulder,
+                centre,
+                home,
+            });
+        }
+        if n == 4 && *mask == POSITION_AND_YAW {
+            let axes: [Line; 4] = lines.try_into().ok()?;
+            let up = axes[0].dir;
+            if !axes.iter().all(|a| a.parallel(&axes[0])) {
+                return None;
+            }
+            let prismatic = motions.iter().position(|m| *m == Motion::Prismatic)?;
+            let mut revolute = [0; 3];
+            let mut k = 0;
+            for (j, m) in motions.iter().enumerate() {
+                if *m == Motion::Revolute {
+                    *revolute.get_mut(k)? = j;
+                    k += 1;
+                }
+            }
+            // Two coincident axes would leave a free joint.
+            let (r1, r2) = (&axes[revolute[0]], &axes[revolute[1]]);
+            if k != 3
+                || r1.distance(&r2.point) < MEET
+                || r2.distance(&axes[revolute[2]].point) < MEET
+            {
+                return None;
+            }
+            return Some(ClosedForm::Scara {
+                axes,
+                revolute,
+                prismatic,
+                up,
+                home,
+            });
+        }
+        None
+    }
+
+    /// Whether the yaw row of the task (about world z) is about this SCARA's common axis
+    /// once the root is placed by `base_rot`; always true for the full-pose structure.
+    pub(crate) fn fits_base(&self, base_rot: &Matrix3<f64>) -> bool {
+        match self {
+            ClosedForm::Wrist { .. } => true,
+            ClosedForm::Scara { up, .. } => (base_rot * up).cross(&Vector3::z()).norm() < MEET,
+        }
+    }
+
+    /// Every joint solution (angles not yet brought into the limits) for the frame's target
+    /// pose (`rot`, `pos`) in the root frame; none where a subproblem has no solution or is
+    /// degenerate (a singular configuration), or where a SCARA is asked to tilt its tool.
+    pub(crate) fn solutions(&self, rot: &Matrix3<f64>, pos: &Vector3<f64>) -> Candidates {
+        let mut out = Candidates {
+            q: [[0.0; 6]; 8],
+            len: 0,
+        };
+        match self {
+            ClosedForm::Wrist {
+                axes,
+                shoulder,
+                centre,
+                home,
+            } => wrist_solutions(axes, shoulder, centre, home, rot, pos, &mut out),
+            ClosedForm::Scara {
+                axes,
+                revolute,
+                prismatic,
+                up,
+                home,
+            } => scara_solutions(axes, *revolute, *prismatic, up, home, rot, pos, &mut out),
+        };
+        out
+    }
+}
+
+/// The joint lines at q = 0 and the frame's pose M, root frame.
+fn root_geometry(model: &Model, frame: FrameId) -> (Vec<Line>, Home) {
+    let data = model.new_data(); // set to q = 0
+    let (br, bp) = (model.base_rot, model.base_pos);
+    let kin = &data.kin;
+    let lines = (1..model.bodies.len())
+        .map(|b| Line {
+            point: br.tr_mul(&(kin.pos[b] - bp)),
+            dir: br.tr_mul(&kin.axis[b]).normalize(),
+        })
+        .collect();
+    let (r, p) = model.frame_world(kin, frame.0);
+    let home = Home {
+        rot: br.tr_mul(&r),
+        pos: br.tr_mul(&(p - bp)),
+    };
+    (lines, home)
+}
+
+/// g_d = T M⁻¹: the motion e^{ξ1 q1} ⋯ e^{ξn qn} that puts the frame at (rot, pos).
+fn desired_motion(
+    home: &Home,
+    rot: &Matrix3<f64>,
+    pos: &Vector3<f64>,
+) -> (Matrix3<f64>, Vector3<f64>) {
+    let r = rot * home.rot.transpose();
+    (r, pos - r * home.pos)
+}
+
+/// The rotation of a joint-space motion: R(ω1, q1) R(ω2, q2) ⋯ for the given lines.
+fn rotation_of(axes: &[Line], q: &[f64]) -> Matrix3<f64> {
+    axes.iter()
+        .zip(q)
+        .fold(Matrix3::identity(), |r, (a, &t)| r * rotation(&a.dir, t))
+}
+
+/// The PUMA type by Pieper's decoupling: the wrist centre W, fixed by joints 4–6, gives
+/// q3 from its distance to the shoulder (subproblem 3), then q1, q2 (subproblem 2); the
+/// remaining rotation gives q4, q5 (subproblem 2 on axis 6) and q6 (subproblem 1).
+#[allow(clippy::too_many_arguments)]
+fn wrist_solutions(
+    axes: &[Line; 6],
+    shoulder: &Vector3<f64>,
+    centre: &Vector3<f64>,
+    home: &Home,
+    rot: &Matrix3<f64>,
+    pos: &Vector3<f64>,
+    out: &mut Candidates,
+) {
+    let (rd, td) = desired_motion(home, rot, pos);
+    let wd = rd * centre + td;
+    let delta = (wd - shoulder).norm();
+    let a3 = &axes[2];
+    let Some(elbows) =
+        rotate_to_distance(&a3.dir, &(centre - a3.point), &(shoulder - a3.point), delta)
+    else {
+        return;
+    };
+    let w6 = axes[5].dir;
+    // A direction across axis 6, for its angle.
+    let across = if w6.x.abs() < 0.9 {
+        w6.cross(&Vector3::x())
+    } else {
+        w6.cross(&Vector3::y())
+    };
+    for q3 in elbows {
+        let p = a3.point + rotation(&a3.dir, q3) * (centre - a3.point);
+        let Some(shoulders) = rotate_onto_about_two(
+            &axes[0].dir,
+            &axes[1].dir,
+            &(p - shoulder),
+            &(wd - shoulder),
+        ) else {
+            continue;
+        };
+        for (q1, q2) in shoulders {
+            let rest = rotation_of(&axes[..3], &[q1, q2, q3]).transpose() * rd;
+            let Some(wrists) = rotate_onto_about_two(&axes[3].dir, &axes[4].dir, &w6, &(rest * w6))
+            else {
+                continue;
+            };
+            for (q4, q5) in wrists {
+                let last = rotation_of(&axes[3..5], &[q4, q5]).transpose() * rest;
+                if let Some(q6) = rotate_onto(&w6, &across, &(last * across)) {
+                    out.push([q1, q2, q3, q4, q5, q6]);
+                }
+            }
+        }
+    }
+}
+
+/// A SCARA: the prismatic joint commutes with rotations about parallel axes, so it is
+/// moved last; the yaw gives the sum of the angles, the height the slide, the point on the
+/// last revolute axis q2 (subproblem 3 about the first axis' distance) and q1 (subproblem 1).
+#[allow(clippy::too_many_arguments)]
+fn scara_solutions(
+    axes: &[Line; 4],
+    revolute: [usize; 3],
+    prismatic: usize,
+    up: &Vector3<f64>,
+    home: &Home,
+    rot: &Matrix3<f64>,
+    pos: &Vector3<f64>,
+    out: &mut Candidates,
+) {
+    let (rd, td) = desired_motion(home, rot, pos);
+    // The target must be a pure turn about the common axis: a tilted tool is no solution.
+    if (rd * up - up).norm() > 1e-12 {
+        return;
+    }
+    let across = if up.x.abs() < 0.9 {
+        up.cross(&Vector3::x())
+    } else {
+        up.cross(&Vector3::y())
+    };
+    let Some(yaw) = rotate_onto(up, &across, &(rd * across)) else {
+        return;
+    };
+    let [j1, j2, j3] = revolute;
+    let (a1, a2) = (&axes[j1], &axes[j2]);
+    let w = axes[j3].point;
+    let target = rd * w + td;
+    let rise = (target - w).dot(up);
+    let p = w + up * rise;
+    let Some(elbows) = rotate_to_distance(
+        &a2.dir,
+        &(p - a2.point),
+        &(a1.point - a2.point),
+        (target - a1.point).norm(),
+    ) else {
+        return;
+    };
+    let sign = |j: usize| axes[j].dir.dot(up).signum();
+    for q2 in elbows {
+        let moved = a2.point + rotation(&a2.dir, q2) * (p - a2.point);
+        let Some(q1) = rotate_onto(&a1.dir, &(moved - a1.point), &(target - a1.point)) else {
+            continue;
+        };
+        let mut q = [0.0; 6];
+        q[j1] = q1;
+        q[j2] = q2;
+        q[j3] = sign(j3) * (yaw - sign(j1) * q1 - sign(j2) * q2);
+        q[prismatic] = sign(prismatic) * rise;
+        out.push(q);
+    }
+}

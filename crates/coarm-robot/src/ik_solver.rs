@@ -1,0 +1,289 @@
+//! IK for one frame and task, closed form where the arm's structure has one
+//! ([`crate::closed_form`]), the numerical solver ([`Model::inverse_kinematics`]) otherwise
+//! and wherever the closed form cannot decide.
+
+use nalgebra::{DVector, Isometry3};
+
+use crate::closed_form::ClosedForm;
+use crate::data::Data;
+use crate::ik::{IkFailure, IkFailureKind, IkOptions, IkSolution, masked_error, norms};
+use crate::model::{FrameId, Joint, Model};
+
+/// A closed-form solution is taken only if it is this close to the start (rad or m, joint
+/// space norm) …
+const NEAR_START: f64 = 0.2;
+/// … and no other solution is nearer than this many times its distance: then the
+/// numerical solver, started there, converges to it too.
+const BRANCH_MARGIN: f64 = 3.0;
+
+/// The IK of one frame on the rows of an [`IkOptions`] mask, with the solver chosen once
+/// from the model's kinematic structure.
+///
+/// Closed form for a chain of six revolute joints whose first two axes meet and whose
+/// last three meet in one point (a PUMA-type shoulder and spherical wrist), full pose;
+/// and for three revolute joints and a prismatic one, all parallel and vertical in the
+/// world (a SCARA), position and yaw. Of the closed form's solutions the one nearest the
+/// start is taken when it is clearly the nearest (the branch the numerical solver follows
+/// from there), within the joint limits, and puts the frame within the tolerances;
+/// otherwise — and for every other structure — [`Model::inverse_kinematics`] solves.
+///
+/// ```
+/// use std::path::Path;
+/// use coarm_robot::{IkOptions, Model};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/puma560.urdf");
+/// let puma = Model::from_urdf_file(Path::new(path))?;
+/// let tool = puma.frame("tool").expect("tool link");
+/// let solver = puma.ik_solver(tool, &IkOptions::full_pose())?;
+/// assert!(solver.is_closed_form(), "a spherical wrist");
+///
+/// let mut data = puma.new_data();
+/// let q_goal = [0.3, -0.4, -0.8, 0.2, -0.6, 1.1];
+/// puma.forward_kinematics(&mut data, &q_goal)?;
+/// let target = data.frame_pose(tool)?;
+/// let start = [0.32, -0.38, -0.83, 0.21, -0.58, 1.12];
+/// let closed = solver.solve(&puma, &mut data, &target, &start).expect("reachable");
+/// let numerical = puma
+///     .inverse_kinematics(&mut data, tool, &target, &start, &IkOptions::full_pose())
+///     .expect("reachable");
+/// assert_eq!(closed.iterations, 0);
+/// assert!((&closed.q - &numerical.q).amax() < 1e-9);
+/// # Ok::<(), coarm_robot::RobotError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct IkSolver {
+    frame: FrameId,
+    options: IkOptions,
+    closed: Option<ClosedForm>,
+}
+
+impl Model {
+    /// The IK solver of `frame` on the task rows of `options`, closed form where the
+    /// chain's structure allows it. It stays valid for this model placed elsewhere
+    /// ([`Model::with_base`]).
+    pub fn ik_solver(
+        &self,
+        frame: FrameId,
+        options: &IkOptions,
+    ) -> Result<IkSolver, crate::RobotError> {
+        self.frame_index(frame)?;
+        Ok(IkSolver {
+            frame,
+            options: options.clone(),
+            closed: ClosedForm::detect(self, frame, &options.mask),
+        })
+    }
+}
+
+impl IkSolver {
+    /// The same solver without its closed form: the numerical solver alone, the closed
+    /// form's oracle.
+    pub fn numerical_only(mut self) -> IkSolver {
+        self.closed = None;
+        self
+    }
+
+    /// Whether the arm's structure has a closed form for this task.
+    pub fn is_closed_form(&self) -> bool {
+        self.closed.is_some()
+    }
+
+    /// The frame it solves for.
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
+    /// The options of the numerical solver, and the task rows.
+    pub fn options(&self) -> &IkOptions {
+        &self.options
+    }
+
+    /// Joint positions that put the frame at `target` (world), as
+    /// [`Model::inverse_kinematics`] from `q_start`: the same contract (on return `data`
+    /// holds the kinematics of the returned q, the q is the one allocation), `iterations`
+    /// 0 when the start already solves (the numerical solver's answer then, bitwise) or
+    /// the closed form did.
+    pub fn solve(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+    ) -> Result<IkSolution, IkFailure> {
+        let mut q = DVector::zeros(model.dof());
+        match self.without_search(model, data, target, q_start, q.as_mut_slice()) {
+            Some((position_error, orientation_error)) => Ok(IkSolution {
+                q,
+                iterations: 0,
+                position_error,
+                orientation_error,
+            }),
+            None => model.inverse_kinematics(data, self.frame, target, q_start, &self.options),
+        }
+    }
+
+    /// [`IkSolver::solve`] into `q` (of length dof), returning the iterations; allocates
+    /// nothing when the closed form solves. On failure the best configuration is in the
+    /// [`IkFailure`].
+    pub fn solve_into(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+        q: &mut [f64],
+    ) -> Result<usize, IkFailure> {
+        let n = model.dof();
+        if q.len() != n {
+            return Err(IkFailure {
+                kind: IkFailureKind::InvalidInput(format!(
+                    "the output q has {} entries, the model {n} joints",
+                    q.len()
+                )),
+                q: DVector::from_column_slice(q_start),
+                iterations: 0,
+                position_error: f64::NAN,
+                orientation_error: f64::NAN,
+            });
+        }
+        if self
+            .without_search(model, data, target, q_start, q)
+            .is_some()
+        {
+            return Ok(0);
+        }
+        let sol = model.inverse_kinematics(data, self.frame, target, q_start, &self.options)?;
+        q.copy_from_slice(sol.q.as_slice());
+        Ok(sol.iterations)
+    }
+
+    /// A solution into `q` without the numerical search, and its position and orientation
+    /// errors: the start itself if it already solves, else the closed form's.
+    fn without_search(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+        q: &mut [f64],
+    ) -> Option<(f64, f64)> {
+        self.start_solves(model, data, target, q_start, q)
+            .or_else(|| self.closed_form_into(model, data, target, q_start, q))
+    }
+
+    /// The errors of `q_start`, brought into the limits and copied into `q`, if it already
+    /// puts the frame on `target` within the tolerances: the numerical solver's answer after
+    /// no iteration, bitwise. Along a trajectory a well-predicted start often does.
+    fn start_solves(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+        q: &mut [f64],
+    ) -> Option<(f64, f64)> {
+        if model.check_q(data, q_start).is_err() || q_start.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        for ((x, &s), j) in q.iter_mut().zip(q_start).zip(model.joints()) {
+            *x = j.limits.clamp(s);
+        }
+        model.fk_bodies(&mut data.kin, q);
+        self.within_tolerance(model, data, target)
+    }
+
+    /// The masked errors of the frame at the kinematics in `data` against `target`, if
+    /// within the tolerances.
+    fn within_tolerance(
+        &self,
+        model: &Model,
+        data: &Data,
+        target: &Isometry3<f64>,
+    ) -> Option<(f64, f64)> {
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        let rot = target.rotation.to_rotation_matrix().into_inner();
+        let e = masked_error(&self.options.mask, &rot, &target.translation.vector, &r, &o);
+        let (pe, oe) = norms(&e);
+        (pe <= self.options.position_tolerance && oe <= self.options.orientation_tolerance)
+            .then_some((pe, oe))
+    }
+
+    /// The closed-form solution into `q`, and its position and orientation errors; `None`
+    /// (`q` and `data` then undefined) if there is no closed form or it cannot decide:
+    /// unreachable, singular, out of the joint limits, or no branch clearly nearest
+    /// `q_start`. On success `data` holds the kinematics of `q`. Allocates nothing.
+    pub fn closed_form_into(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+        q: &mut [f64],
+    ) -> Option<(f64, f64)> {
+        let closed = self.closed.as_ref()?;
+        let n = model.dof();
+        if model.check_q(data, q_start).is_err()
+            || q.len() != n
+            || q_start.iter().any(|x| !x.is_finite())
+            || !closed.fits_base(&model.base_rot)
+        {
+            return None;
+        }
+        let rot = target.rotation.to_rotation_matrix().into_inner();
+        let pos = target.translation.vector;
+        let (br, bp) = (model.base_rot, model.base_pos);
+        let candidates = closed.solutions(&br.tr_mul(&rot), &br.tr_mul(&(pos - bp)));
+        let joints = model.joints();
+        let mut start = [0.0; 6];
+        for ((s, &x), j) in start.iter_mut().zip(q_start).zip(joints) {
+            *s = j.limits.clamp(x);
+        }
+        // The nearest solution (within the limits?) and the distance of the next nearest.
+        let (mut best, mut inside_best) = ([0.0; 6], false);
+        let (mut first, mut second) = (f64::INFINITY, f64::INFINITY);
+        for c in &candidates.q[..candidates.len] {
+            let mut near = [0.0; 6];
+            let mut inside = true;
+            for (k, j) in joints.iter().enumerate() {
+                near[k] = nearest_turn(j, c[k], start[k]);
+                inside &= near[k] >= j.limits.lower && near[k] <= j.limits.upper;
+            }
+            let d = distance(&near[..n], &start[..n]);
+            if d < first {
+                second = first;
+                (best, inside_best, first) = (near, inside, d);
+            } else if d < second {
+                second = d;
+            }
+        }
+        // A nearest solution beyond a limit: the numerical solver decides.
+        if !inside_best {
+            return None;
+        }
+        if !(first <= NEAR_START && BRANCH_MARGIN * first < second) {
+            return None;
+        }
+        q.copy_from_slice(&best[..n]);
+        model.fk_bodies(&mut data.kin, q);
+        self.within_tolerance(model, data, target)
+    }
+}
+
+/// The angle `x + 2πk` nearest `near` for a rotational joint (the same pose); `x` itself
+/// for a prismatic one.
+fn nearest_turn(j: &Joint, x: f64, near: f64) -> f64 {
+    if j.kind.is_rotational() {
+        let tau = std::f64::consts::TAU;
+        x + tau * ((near - x) / tau).round()
+    } else {
+        x
+    }
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
