@@ -82,4 +82,3 @@ fn closed_form_and_numerical_ik_give_the_same_carry() {
         );
     }
 }
-

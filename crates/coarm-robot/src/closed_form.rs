@@ -79,16 +79,76 @@ pub(crate) enum ClosedForm {
     },
 }
 
-/// At most 8 solutions (2 shoulder × 2 elbow × 2 wrist), `len` of them valid.
-pub(crate) struct Candidates {
-    pub q: [[f64; 6]; 8],
-    pub len: usize,
+/// A closed-form solution is taken only if it is this close to the start (rad or m, joint
+/// space norm) …
+const NEAR_START: f64 = 0.2;
+/// … and every other solution is farther by more than this factor: then the numerical
+/// solver, started there, converges to it too.
+const BRANCH_MARGIN: f64 = 3.0;
+
+/// The branch nearest a start, picked stage by stage (each subproblem gives two): the
+/// joints fixed so far, their squared distance from the start, and a lower bound on the
+/// distance of every solution through a branch not taken (its joints fixed so far).
+struct Nearest<'s> {
+    start: &'s [f64; 6],
+    /// Joints that turn (a multiple of 2π away is the same pose).
+    turns: [bool; 6],
+    q: [f64; 6],
+    d2: f64,
+    other: f64,
 }
 
-impl Candidates {
-    fn push(&mut self, q: [f64; 6]) {
-        self.q[self.len] = q;
-        self.len += 1;
+impl<'s> Nearest<'s> {
+    fn new(start: &'s [f64; 6], turns: [bool; 6]) -> Self {
+        Nearest {
+            start,
+            turns,
+            q: [0.0; 6],
+            d2: 0.0,
+            other: f64::INFINITY,
+        }
+    }
+
+    /// `x` for joint `j`, turned by whole turns to lie nearest the start.
+    fn near(&self, j: usize, x: f64) -> f64 {
+        if self.turns[j] {
+            let tau = std::f64::consts::TAU;
+            x + tau * ((self.start[j] - x) / tau).round()
+        } else {
+            x
+        }
+    }
+
+    /// Squared distance the joints `idx` at `values` add.
+    fn cost<const K: usize>(&self, idx: [usize; K], values: [f64; K]) -> f64 {
+        idx.iter()
+            .zip(values)
+            .map(|(&j, x)| (self.near(j, x) - self.start[j]).powi(2))
+            .sum()
+    }
+
+    /// Fixes joints `idx` at the nearer of two options; returns the options' index taken.
+    fn choose<const K: usize>(&mut self, idx: [usize; K], options: [[f64; K]; 2]) -> usize {
+        let (c0, c1) = (self.cost(idx, options[0]), self.cost(idx, options[1]));
+        let (k, taken, left) = if c0 <= c1 { (0, c0, c1) } else { (1, c1, c0) };
+        self.other = self.other.min((self.d2 + left).sqrt());
+        self.fix(idx, options[k]);
+        self.d2 += taken;
+        k
+    }
+
+    /// Fixes joints `idx` at `values` (the only option).
+    fn fix<const K: usize>(&mut self, idx: [usize; K], values: [f64; K]) {
+        for (&j, x) in idx.iter().zip(values) {
+            self.q[j] = self.near(j, x);
+        }
+    }
+
+    /// The solution if it is near the start and clearly the nearest.
+    fn result(&self, n: usize) -> Option<[f64; 6]> {
+        let d2: f64 = (0..n).map(|j| (self.q[j] - self.start[j]).powi(2)).sum();
+        let d = d2.sqrt();
+        (d <= NEAR_START && BRANCH_MARGIN * d < self.other).then_some(self.q)
     }
 }
 
@@ -173,30 +233,41 @@ impl ClosedForm {
         }
     }
 
-    /// Every joint solution (angles not yet brought into the limits) for the frame's target
-    /// pose (`rot`, `pos`) in the root frame; none where a subproblem has no solution or is
-    /// degenerate (a singular configuration), or where a SCARA is asked to tilt its tool.
-    pub(crate) fn solutions(&self, rot: &Matrix3<f64>, pos: &Vector3<f64>) -> Candidates {
-        let mut out = Candidates {
-            q: [[0.0; 6]; 8],
-            len: 0,
-        };
+    /// The joint solution for the frame's target pose (`rot`, `pos`) in the root frame
+    /// nearest `start` (angles by whole turns nearest it), if it is near and clearly the
+    /// nearest; none where a subproblem has no solution or is degenerate (a singular
+    /// configuration), or where a SCARA is asked to tilt its tool. Limits are not checked.
+    pub(crate) fn solve(
+        &self,
+        rot: &Matrix3<f64>,
+        pos: &Vector3<f64>,
+        start: &[f64; 6],
+    ) -> Option<[f64; 6]> {
         match self {
             ClosedForm::Wrist {
                 axes,
                 shoulder,
                 centre,
                 home,
-            } => wrist_solutions(axes, shoulder, centre, home, rot, pos, &mut out),
+            } => {
+                let mut pick = Nearest::new(start, [true; 6]);
+                wrist_solution(axes, shoulder, centre, home, rot, pos, &mut pick)?;
+                pick.result(6)
+            }
             ClosedForm::Scara {
                 axes,
                 revolute,
                 prismatic,
                 up,
                 home,
-            } => scara_solutions(axes, *revolute, *prismatic, up, home, rot, pos, &mut out),
-        };
-        out
+            } => {
+                let mut turns = [true; 6];
+                turns[*prismatic] = false;
+                let mut pick = Nearest::new(start, turns);
+                scara_solution(axes, *revolute, *prismatic, up, home, rot, pos, &mut pick)?;
+                pick.result(4)
+            }
+        }
     }
 }
 
@@ -240,24 +311,20 @@ fn rotation_of(axes: &[Line], q: &[f64]) -> Matrix3<f64> {
 /// q3 from its distance to the shoulder (subproblem 3), then q1, q2 (subproblem 2); the
 /// remaining rotation gives q4, q5 (subproblem 2 on axis 6) and q6 (subproblem 1).
 #[allow(clippy::too_many_arguments)]
-fn wrist_solutions(
+fn wrist_solution(
     axes: &[Line; 6],
     shoulder: &Vector3<f64>,
     centre: &Vector3<f64>,
     home: &Home,
     rot: &Matrix3<f64>,
     pos: &Vector3<f64>,
-    out: &mut Candidates,
-) {
+    pick: &mut Nearest,
+) -> Option<()> {
     let (rd, td) = desired_motion(home, rot, pos);
     let wd = rd * centre + td;
     let delta = (wd - shoulder).norm();
     let a3 = &axes[2];
-    let Some(elbows) =
-        rotate_to_distance(&a3.dir, &(centre - a3.point), &(shoulder - a3.point), delta)
-    else {
-        return;
-    };
+    let elbows = rotate_to_distance(&a3.dir, &(centre - a3.point), &(shoulder - a3.point), delta)?;
     let w6 = axes[5].dir;
     // A direction across axis 6, for its angle.
     let across = if w6.x.abs() < 0.9 {
@@ -265,37 +332,28 @@ fn wrist_solutions(
     } else {
         w6.cross(&Vector3::y())
     };
-    for q3 in elbows {
-        let p = a3.point + rotation(&a3.dir, q3) * (centre - a3.point);
-        let Some(shoulders) = rotate_onto_about_two(
-            &axes[0].dir,
-            &axes[1].dir,
-            &(p - shoulder),
-            &(wd - shoulder),
-        ) else {
-            continue;
-        };
-        for (q1, q2) in shoulders {
-            let rest = rotation_of(&axes[..3], &[q1, q2, q3]).transpose() * rd;
-            let Some(wrists) = rotate_onto_about_two(&axes[3].dir, &axes[4].dir, &w6, &(rest * w6))
-            else {
-                continue;
-            };
-            for (q4, q5) in wrists {
-                let last = rotation_of(&axes[3..5], &[q4, q5]).transpose() * rest;
-                if let Some(q6) = rotate_onto(&w6, &across, &(last * across)) {
-                    out.push([q1, q2, q3, q4, q5, q6]);
-                }
-            }
-        }
-    }
+    let q3 = elbows[pick.choose([2], [[elbows[0]], [elbows[1]]])];
+    let p = a3.point + rotation(&a3.dir, q3) * (centre - a3.point);
+    let shoulders = rotate_onto_about_two(
+        &axes[0].dir,
+        &axes[1].dir,
+        &(p - shoulder),
+        &(wd - shoulder),
+    )?;
+    let (q1, q2) = shoulders[pick.choose([0, 1], shoulders.map(|(a, b)| [a, b]))];
+    let rest = rotation_of(&axes[..3], &[q1, q2, q3]).transpose() * rd;
+    let wrists = rotate_onto_about_two(&axes[3].dir, &axes[4].dir, &w6, &(rest * w6))?;
+    let (q4, q5) = wrists[pick.choose([3, 4], wrists.map(|(a, b)| [a, b]))];
+    let last = rotation_of(&axes[3..5], &[q4, q5]).transpose() * rest;
+    pick.fix([5], [rotate_onto(&w6, &across, &(last * across))?]);
+    Some(())
 }
 
 /// A SCARA: the prismatic joint commutes with rotations about parallel axes, so it is
 /// moved last; the yaw gives the sum of the angles, the height the slide, the point on the
 /// last revolute axis q2 (subproblem 3 about the first axis' distance) and q1 (subproblem 1).
 #[allow(clippy::too_many_arguments)]
-fn scara_solutions(
+fn scara_solution(
     axes: &[Line; 4],
     revolute: [usize; 3],
     prismatic: usize,
@@ -303,46 +361,37 @@ fn scara_solutions(
     home: &Home,
     rot: &Matrix3<f64>,
     pos: &Vector3<f64>,
-    out: &mut Candidates,
-) {
+    pick: &mut Nearest,
+) -> Option<()> {
     let (rd, td) = desired_motion(home, rot, pos);
     // The target must be a pure turn about the common axis: a tilted tool is no solution.
     if (rd * up - up).norm() > 1e-12 {
-        return;
+        return None;
     }
     let across = if up.x.abs() < 0.9 {
         up.cross(&Vector3::x())
     } else {
         up.cross(&Vector3::y())
     };
-    let Some(yaw) = rotate_onto(up, &across, &(rd * across)) else {
-        return;
-    };
+    let yaw = rotate_onto(up, &across, &(rd * across))?;
     let [j1, j2, j3] = revolute;
     let (a1, a2) = (&axes[j1], &axes[j2]);
     let w = axes[j3].point;
     let target = rd * w + td;
     let rise = (target - w).dot(up);
     let p = w + up * rise;
-    let Some(elbows) = rotate_to_distance(
+    let elbows = rotate_to_distance(
         &a2.dir,
         &(p - a2.point),
         &(a1.point - a2.point),
         (target - a1.point).norm(),
-    ) else {
-        return;
-    };
+    )?;
     let sign = |j: usize| axes[j].dir.dot(up).signum();
-    for q2 in elbows {
-        let moved = a2.point + rotation(&a2.dir, q2) * (p - a2.point);
-        let Some(q1) = rotate_onto(&a1.dir, &(moved - a1.point), &(target - a1.point)) else {
-            continue;
-        };
-        let mut q = [0.0; 6];
-        q[j1] = q1;
-        q[j2] = q2;
-        q[j3] = sign(j3) * (yaw - sign(j1) * q1 - sign(j2) * q2);
-        q[prismatic] = sign(prismatic) * rise;
-        out.push(q);
-    }
+    let q2 = elbows[pick.choose([j2], [[elbows[0]], [elbows[1]]])];
+    let moved = a2.point + rotation(&a2.dir, q2) * (p - a2.point);
+    let q1 = rotate_onto(&a1.dir, &(moved - a1.point), &(target - a1.point))?;
+    pick.fix([j1], [q1]);
+    pick.fix([j3], [sign(j3) * (yaw - sign(j1) * q1 - sign(j2) * q2)]);
+    pick.fix([prismatic], [sign(prismatic) * rise]);
+    Some(())
 }

@@ -7,14 +7,7 @@ use nalgebra::{DVector, Isometry3};
 use crate::closed_form::ClosedForm;
 use crate::data::Data;
 use crate::ik::{IkFailure, IkFailureKind, IkOptions, IkSolution, masked_error, norms};
-use crate::model::{FrameId, Joint, Model};
-
-/// A closed-form solution is taken only if it is this close to the start (rad or m, joint
-/// space norm) …
-const NEAR_START: f64 = 0.2;
-/// … and no other solution is nearer than this many times its distance: then the
-/// numerical solver, started there, converges to it too.
-const BRANCH_MARGIN: f64 = 3.0;
+use crate::model::{FrameId, Model};
 
 /// The IK of one frame on the rows of an [`IkOptions`] mask, with the solver chosen once
 /// from the model's kinematic structure.
@@ -232,58 +225,19 @@ impl IkSolver {
         let rot = target.rotation.to_rotation_matrix().into_inner();
         let pos = target.translation.vector;
         let (br, bp) = (model.base_rot, model.base_pos);
-        let candidates = closed.solutions(&br.tr_mul(&rot), &br.tr_mul(&(pos - bp)));
-        let joints = model.joints();
         let mut start = [0.0; 6];
-        for ((s, &x), j) in start.iter_mut().zip(q_start).zip(joints) {
+        for ((s, &x), j) in start.iter_mut().zip(q_start).zip(model.joints()) {
             *s = j.limits.clamp(x);
         }
-        // The nearest solution (within the limits?) and the distance of the next nearest.
-        let (mut best, mut inside_best) = ([0.0; 6], false);
-        let (mut first, mut second) = (f64::INFINITY, f64::INFINITY);
-        for c in &candidates.q[..candidates.len] {
-            let mut near = [0.0; 6];
-            let mut inside = true;
-            for (k, j) in joints.iter().enumerate() {
-                near[k] = nearest_turn(j, c[k], start[k]);
-                inside &= near[k] >= j.limits.lower && near[k] <= j.limits.upper;
-            }
-            let d = distance(&near[..n], &start[..n]);
-            if d < first {
-                second = first;
-                (best, inside_best, first) = (near, inside, d);
-            } else if d < second {
-                second = d;
-            }
-        }
-        // A nearest solution beyond a limit: the numerical solver decides.
-        if !inside_best {
-            return None;
-        }
-        if !(first <= NEAR_START && BRANCH_MARGIN * first < second) {
+        let best = closed.solve(&br.tr_mul(&rot), &br.tr_mul(&(pos - bp)), &start)?;
+        let inside = (model.joints().iter().zip(&best))
+            .all(|(j, &x)| x >= j.limits.lower && x <= j.limits.upper);
+        if !inside {
+            // The nearest solution lies beyond a limit: the numerical solver decides.
             return None;
         }
         q.copy_from_slice(&best[..n]);
         model.fk_bodies(&mut data.kin, q);
         self.within_tolerance(model, data, target)
     }
-}
-
-/// The angle `x + 2πk` nearest `near` for a rotational joint (the same pose); `x` itself
-/// for a prismatic one.
-fn nearest_turn(j: &Joint, x: f64, near: f64) -> f64 {
-    if j.kind.is_rotational() {
-        let tau = std::f64::consts::TAU;
-        x + tau * ((near - x) / tau).round()
-    } else {
-        x
-    }
-}
-
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
 }
