@@ -48,7 +48,7 @@ fn pad_with(mut g: Matrix6<f64>, size: usize, value: f64) -> Matrix6<f64> {
 /// acceleration: exact when square, least norm when redundant, least squares when the
 /// arm has too few joints, damped by a vanishing δ when singular. Stack only.
 enum TaskFactor {
-    Square(nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>),
+    Square(SquareLu),
     /// x = Aᵀ (A Aᵀ)⁻¹ b.
     LeastNorm(nalgebra::Cholesky<f64, nalgebra::U6>),
     /// x = (Aᵀ A + δI)⁻¹ Aᵀ b.
@@ -67,12 +67,7 @@ impl TaskFactor {
             )
         };
         if k == n {
-            let lu = pad(*a, k).lu();
-            if lu.is_invertible() {
-                TaskFactor::Square(lu)
-            } else {
-                damped()
-            }
+            SquareLu::new(a, k).map_or_else(damped, TaskFactor::Square)
         } else if k < n {
             pad(a * a.transpose(), k)
                 .cholesky()
@@ -85,10 +80,73 @@ impl TaskFactor {
 
     fn solve(&self, a: &Matrix6<f64>, b: &Vector6<f64>) -> Vector6<f64> {
         match self {
-            TaskFactor::Square(lu) => lu.solve(b).expect("invertible"),
+            TaskFactor::Square(lu) => lu.solve(b),
             TaskFactor::LeastNorm(c) => a.transpose() * c.solve(b),
             TaskFactor::LeastSquares(c) => c.solve(&(a.transpose() * b)),
         }
+    }
+}
+
+/// LU factors with partial pivoting (P A = L U, L unit lower) of the k × k block at the
+/// top left of a 6 × 6 matrix, on the stack (Golub & Van Loan, *Matrix Computations*,
+/// 4th ed., Algorithm 3.4.1); only the block is touched, so a 4-joint task costs a 4 × 4.
+struct SquareLu {
+    lu: Matrix6<f64>,
+    /// Row i of P A is row `perm[i]` of A.
+    perm: [usize; 6],
+    k: usize,
+}
+
+impl SquareLu {
+    /// `None` if a pivot is exactly zero (A singular), as `nalgebra::LU::is_invertible`.
+    fn new(a: &Matrix6<f64>, k: usize) -> Option<Self> {
+        let mut lu = *a;
+        let mut perm = [0, 1, 2, 3, 4, 5];
+        for c in 0..k {
+            let mut p = c;
+            for r in c + 1..k {
+                if lu[(r, c)].abs() > lu[(p, c)].abs() {
+                    p = r;
+                }
+            }
+            if lu[(p, c)] == 0.0 {
+                return None;
+            }
+            if p != c {
+                lu.swap_rows(p, c);
+                perm.swap(p, c);
+            }
+            let d = lu[(c, c)];
+            for r in c + 1..k {
+                let f = lu[(r, c)] / d;
+                lu[(r, c)] = f;
+                for j in c + 1..k {
+                    lu[(r, j)] -= f * lu[(c, j)];
+                }
+            }
+        }
+        Some(SquareLu { lu, perm, k })
+    }
+
+    /// x with A x = b on the block (zero below it).
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let (lu, k) = (&self.lu, self.k);
+        let mut x = Vector6::zeros();
+        for i in 0..k {
+            let mut v = b[self.perm[i]];
+            for j in 0..i {
+                v -= lu[(i, j)] * x[j];
+            }
+            x[i] = v;
+        }
+        for i in (0..k).rev() {
+            let mut v = x[i];
+            for j in i + 1..k {
+                v -= lu[(i, j)] * x[j];
+            }
+            x[i] = v / lu[(i, i)];
+        }
+        x
     }
 }
 
@@ -254,6 +312,37 @@ mod tests {
         let residual = Task::new(&j4, &mask).solve(&rhs, &mut x);
         assert!((x - x_true).norm() < 1e-12);
         assert!((residual - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_square_lu_solves_as_nalgebra_s_and_sees_a_singular_block() {
+        // A leading zero forces a row swap; k = 4 uses the top-left block only.
+        let mut a = Matrix6::from_fn(|i, j| {
+            1.0 / (i + j + 1) as f64 + 0.3 * ((7 * i + 3 * j) % 5) as f64
+        });
+        a[(0, 0)] = 0.0;
+        let b = Vector6::new(0.3, -1.0, 0.2, 0.5, -0.7, 1.2);
+        for k in [6, 4] {
+            let x = SquareLu::new(&a, k).unwrap().solve(&b);
+            let block = a.fixed_view::<6, 6>(0, 0).clone_owned();
+            let reference = pad(block, k);
+            let mut rhs = b;
+            for i in k..6 {
+                rhs[i] = 0.0;
+            }
+            let mut full = reference;
+            for i in 0..k {
+                for j in k..6 {
+                    full[(i, j)] = 0.0;
+                    full[(j, i)] = 0.0;
+                }
+            }
+            let expected = full.lu().solve(&rhs).unwrap();
+            assert!((x - expected).amax() < 1e-12, "k = {k}");
+        }
+        let mut singular = a;
+        singular.set_row(2, &a.row(1));
+        assert!(SquareLu::new(&singular, 6).is_none());
     }
 
     #[test]
