@@ -317,9 +317,8 @@ mod tests {
     #[test]
     fn the_square_lu_solves_as_nalgebra_s_and_sees_a_singular_block() {
         // A leading zero forces a row swap; k = 4 uses the top-left block only.
-        let mut a = Matrix6::from_fn(|i, j| {
-            1.0 / (i + j + 1) as f64 + 0.3 * ((7 * i + 3 * j) % 5) as f64
-        });
+        let mut a =
+            Matrix6::from_fn(|i, j| 1.0 / (i + j + 1) as f64 + 0.3 * ((7 * i + 3 * j) % 5) as f64);
         a[(0, 0)] = 0.0;
         let b = Vector6::new(0.3, -1.0, 0.2, 0.5, -0.7, 1.2);
         for k in [6, 4] {

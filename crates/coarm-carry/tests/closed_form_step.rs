@@ -3,24 +3,11 @@
 //! whose arms have robots: the same motions and torques, to the numerical solver's
 //! tolerance (1e-10 m and rad on the tool pose).
 
+mod common;
+
 use coarm_carry::{Rig, Run};
 use coarm_robot::nalgebra::DVector;
-use coarm_scene::Scene;
-
-fn shipped() -> Vec<Scene> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| Scene::load(p).unwrap_or_else(|e| panic!("{e}")))
-        .filter(|s| s.arms.iter().all(|a| a.robot.is_some()))
-        .collect()
-}
+use common::shipped;
 
 /// Largest |a − b| relative to 1 + the largest |a|.
 fn gap(a: &DVector<f64>, b: &DVector<f64>) -> f64 {

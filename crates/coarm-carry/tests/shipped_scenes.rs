@@ -4,25 +4,13 @@
 //! own RNEA with the grasp wrench applied at the tool plus each joint's drive torque
 //! (armature·q̈ + damping·q̇ + friction in the direction of q̇), written out here.
 
+mod common;
+
 use coarm_carry::xi::{gather, resolve};
 use coarm_carry::{Rig, Run};
 use coarm_robot::nalgebra::{Matrix6xX, Vector3};
 use coarm_scene::Scene;
-
-fn shipped() -> Vec<Scene> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| Scene::load(p).unwrap_or_else(|e| panic!("{e}")))
-        .filter(|s| s.arms.iter().all(|a| a.robot.is_some()))
-        .collect()
-}
+use common::shipped;
 
 fn shares(scene: &Scene, rigs: &[Rig]) -> Vec<f64> {
     scene.fixed_xi().unwrap_or_else(|| {

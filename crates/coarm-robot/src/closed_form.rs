@@ -300,6 +300,16 @@ fn desired_motion(
     (r, pos - r * home.pos)
 }
 
+/// A direction across the unit `axis`, to measure angles about it.
+fn across(axis: &Vector3<f64>) -> Vector3<f64> {
+    let other = if axis.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    axis.cross(&other)
+}
+
 /// The rotation of a joint-space motion: R(ω1, q1) R(ω2, q2) ⋯ for the given lines.
 fn rotation_of(axes: &[Line], q: &[f64]) -> Matrix3<f64> {
     axes.iter()
@@ -326,12 +336,7 @@ fn wrist_solution(
     let a3 = &axes[2];
     let elbows = rotate_to_distance(&a3.dir, &(centre - a3.point), &(shoulder - a3.point), delta)?;
     let w6 = axes[5].dir;
-    // A direction across axis 6, for its angle.
-    let across = if w6.x.abs() < 0.9 {
-        w6.cross(&Vector3::x())
-    } else {
-        w6.cross(&Vector3::y())
-    };
+    let across = across(&w6);
     let q3 = elbows[pick.choose([2], [[elbows[0]], [elbows[1]]])];
     let p = a3.point + rotation(&a3.dir, q3) * (centre - a3.point);
     let shoulders = rotate_onto_about_two(
@@ -368,11 +373,7 @@ fn scara_solution(
     if (rd * up - up).norm() > 1e-12 {
         return None;
     }
-    let across = if up.x.abs() < 0.9 {
-        up.cross(&Vector3::x())
-    } else {
-        up.cross(&Vector3::y())
-    };
+    let across = across(up);
     let yaw = rotate_onto(up, &across, &(rd * across))?;
     let [j1, j2, j3] = revolute;
     let (a1, a2) = (&axes[j1], &axes[j2]);
