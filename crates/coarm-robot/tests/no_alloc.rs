@@ -77,5 +77,15 @@ fn evaluations_do_not_allocate() {
         let (sol, allocs) = count(|| m.inverse_kinematics(&mut d, f, &target, &start, &opt));
         assert!(sol.is_ok(), "{}", case.name);
         assert_eq!(allocs, 1, "{}", case.name);
+        // The solver into a buffer: nothing at all where the start or the closed form solves.
+        let solver = m.ik_solver(f, &opt).unwrap();
+        let mut out = vec![0.0; n];
+        for from in [&q, &start] {
+            let (it, allocs) = count(|| solver.solve_into(m, &mut d, &target, from, &mut out));
+            assert!(it.is_ok(), "{}", case.name);
+            if case.name == "puma" || case.name == "scara" || from == &q {
+                assert_eq!(allocs, 0, "{} from {from:?}", case.name);
+            }
+        }
     }
 }
