@@ -273,21 +273,18 @@ impl ClosedForm {
 
 /// The joint lines at q = 0 and the frame's pose M, root frame.
 fn root_geometry(model: &Model, frame: FrameId) -> (Vec<Line>, Home) {
-    let data = model.new_data(); // set to q = 0
-    let (br, bp) = (model.base_rot, model.base_pos);
+    // Placed at the identity, so that the geometry is bitwise the same whatever the base.
+    let root = model.clone().with_base(nalgebra::Isometry3::identity());
+    let data = root.new_data(); // set to q = 0
     let kin = &data.kin;
-    let lines = (1..model.bodies.len())
+    let lines = (1..root.bodies.len())
         .map(|b| Line {
-            point: br.tr_mul(&(kin.pos[b] - bp)),
-            dir: br.tr_mul(&kin.axis[b]).normalize(),
+            point: kin.pos[b],
+            dir: kin.axis[b].normalize(),
         })
         .collect();
-    let (r, p) = model.frame_world(kin, frame.0);
-    let home = Home {
-        rot: br.tr_mul(&r),
-        pos: br.tr_mul(&(p - bp)),
-    };
-    (lines, home)
+    let (rot, pos) = root.frame_world(kin, frame.0);
+    (lines, Home { rot, pos })
 }
 
 /// g_d = T M⁻¹: the motion e^{ξ1 q1} ⋯ e^{ξn qn} that puts the frame at (rot, pos).
