@@ -376,7 +376,7 @@ pub fn check(
         for (k, ((report, arm), rig)) in arms.iter_mut().zip(&sample.arms).zip(rigs).enumerate() {
             evidence[k].add(rig, arm);
             report.add(arm, t);
-            watches[k].add(&kinematics.jac[k], &rig.ik.mask, t);
+            watches[k].add(&kinematics.jac[k], &rig.ik.options().mask, t);
         }
         collisions.add(rigs, &kinematics.data, sample)?;
         held.add(rigs, sample, &scene.gravity)?;
