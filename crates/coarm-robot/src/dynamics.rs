@@ -72,25 +72,27 @@ impl Model {
             ..
         } = data;
         self.fk_bodies(kin, q);
-        match &self.coupling {
-            None => {
-                self.rnea_outward(kin, d, qd, qdd, gravity);
-                if let Some((f, w)) = wrench {
-                    self.add_frame_wrench(kin, d, f, w);
-                }
-                self.rnea_inward(kin, d, tau.as_mut_slice());
-            }
-            // Body rates G q̇, G q̈; torques Gᵀ τ_body.
+        // With mimic joints the passes run on body coordinates: rates G q̇, G q̈, torques
+        // Gᵀ τ_body. One instance of each pass either way (they are inlined).
+        let (qd, qdd) = match &self.coupling {
+            None => (qd, qdd),
             Some(c) => {
                 c.expand_rates(qd, &mut body.qd);
                 c.expand_rates(qdd, &mut body.qdd);
-                self.rnea_outward(kin, d, &body.qd, &body.qdd, gravity);
-                if let Some((f, w)) = wrench {
-                    self.add_frame_wrench(kin, d, f, w);
-                }
-                self.rnea_inward(kin, d, body.tau.as_mut_slice());
-                c.project_forces(body.tau.as_slice(), tau.as_mut_slice());
+                (body.qd.as_slice(), body.qdd.as_slice())
             }
+        };
+        self.rnea_outward(kin, d, qd, qdd, gravity);
+        if let Some((f, w)) = wrench {
+            self.add_frame_wrench(kin, d, f, w);
+        }
+        let out = match &self.coupling {
+            None => tau.as_mut_slice(),
+            Some(_) => body.tau.as_mut_slice(),
+        };
+        self.rnea_inward(kin, d, out);
+        if let Some(c) = &self.coupling {
+            c.project_forces(body.tau.as_slice(), tau.as_mut_slice());
         }
         Ok(&data.tau)
     }
