@@ -150,7 +150,11 @@ fn check_reports_the_minima_and_contacts_of_the_exhaustive_computation() {
                 rig.model
                     .frame_jacobian(&mut data[i], q, rig.tool, &mut jac[i])
                     .unwrap();
-                keep_min(&mut by_svd[i], svd_min(&jac[i], &rig.ik.options().mask), s.object.t);
+                keep_min(
+                    &mut by_svd[i],
+                    svd_min(&jac[i], &rig.ik.options().mask),
+                    s.object.t,
+                );
                 keep_min(&mut by_eigen[i], s.arms[i].sigma_min.unwrap(), s.object.t);
             }
         }
