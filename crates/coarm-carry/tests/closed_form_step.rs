@@ -17,9 +17,14 @@ fn gap(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
 #[test]
 fn closed_form_and_numerical_ik_give_the_same_carry() {
     let scenes = shipped();
-    assert!(!scenes.is_empty());
+    let mut compared = 0;
     for scene in &scenes {
         let rigs = coarm_carry::rigs(scene).unwrap();
+        // Arms without a closed form (Baxter's 7-joint arms) have nothing to compare.
+        if !rigs.iter().all(|r| r.ik.is_closed_form()) {
+            continue;
+        }
+        compared += 1;
         let numerical: Vec<Rig> = rigs
             .iter()
             .map(|r| Rig {
@@ -27,7 +32,6 @@ fn closed_form_and_numerical_ik_give_the_same_carry() {
                 ..r.clone()
             })
             .collect();
-        assert!(rigs.iter().all(|r| r.ik.is_closed_form()), "{}", scene.name);
         // The scene's shares, or equal ones: the motion does not depend on them.
         let m = rigs.len();
         let xi = scene.fixed_xi().unwrap_or_else(|| vec![1.0 / m as f64; m]);
@@ -68,4 +72,6 @@ fn closed_form_and_numerical_ik_give_the_same_carry() {
             scene.name
         );
     }
+    // The paper's three arms all have one: wang1997_board, the heavy box, the tilt-and-turn.
+    assert!(compared >= 3, "{compared} scenes compared");
 }
