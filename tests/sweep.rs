@@ -147,9 +147,13 @@ fn limits_columns_are_those_of_coarm_limits_on_each_varied_scene() {
             (a, b) => a == b,
         };
         let (got_payload, got_duration) = (row["payload_kg"].as_f64(), row["duration_s"].as_f64());
-        assert!(
-            payload.is_some() && duration.is_some(),
-            "{mass} kg has both limits"
+        // Both rows have a heaviest payload; a fastest duration only where some speed is
+        // feasible (at 60 kg no uniform timing is: `limits` says so, and so must the row).
+        assert!(payload.is_some(), "{mass} kg has a payload limit");
+        assert_eq!(
+            duration.is_some(),
+            verdict == "feasible",
+            "{mass} kg: {duration:?}"
         );
         assert!(close(got_payload, payload), "{row} vs limits {payload:?}");
         assert!(
