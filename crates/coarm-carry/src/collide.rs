@@ -8,6 +8,7 @@
 //! at its locked values, not where it is: for such a pair only the links that move in
 //! each are tested against each other.
 
+use crate::run::evaluation;
 use crate::{ArmRef, CarryError, Rig, Sample};
 use coarm_robot::parry3d_f64::shape::SharedShape;
 use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
@@ -33,8 +34,8 @@ struct ArmShapes {
     holds: Vec<bool>,
     /// Per shape: carried by a joint of the arm (not fixed to its base).
     moves: Vec<bool>,
-    /// The robot this arm is a chain of: URDF, base pose, root link.
-    robot: (std::path::PathBuf, Isometry3<f64>, Option<String>),
+    /// The robot this arm is a chain of (`held::robot_of_each_arm`).
+    robot: usize,
     /// World bounding sphere of each shape at this sample.
     spheres: Vec<Sphere>,
     /// A sphere holding all of them.
@@ -112,7 +113,8 @@ impl Collisions {
     pub fn new(scene: &Scene, rigs: &[Rig], packages: &PackagePath) -> Result<Self, CarryError> {
         let mut unchecked = Vec::new();
         let mut arms = Vec::with_capacity(rigs.len());
-        for (rig, arm) in rigs.iter().zip(&scene.arms) {
+        let robots = crate::held::robot_of_each_arm(scene);
+        for ((rig, arm), &robot) in rigs.iter().zip(&scene.arms).zip(&robots) {
             let urdf = &arm.robot.as_ref().expect("a rig has a robot").urdf;
             let collider = Collider::from_urdf_file(urdf, &rig.model, packages).map_err(|e| {
                 CarryError::Robot {
@@ -135,8 +137,6 @@ impl Collisions {
                     frame.is_some_and(|f| rig.model.frame_joint(f).is_some())
                 })
                 .collect();
-            let robot = arm.robot.as_ref().expect("a rig has a robot");
-            let robot = (robot.urdf.clone(), robot.base, robot.root.clone());
             unchecked.extend(
                 collider
                     .unchecked
@@ -317,13 +317,5 @@ impl Collisions {
     /// The contacts found, in the order first seen.
     pub fn contacts(&self) -> Vec<Contact> {
         self.found.iter().map(|(_, c)| c.clone()).collect()
-    }
-}
-
-/// A robot evaluation that failed: a bug or inconsistent dimensions.
-fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryError {
-    CarryError::Evaluation {
-        arm: rig.name.clone(),
-        error: Box::new(error),
     }
 }

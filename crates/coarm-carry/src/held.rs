@@ -63,6 +63,7 @@ struct Body {
     q: DVector<f64>,
     qd: DVector<f64>,
     qdd: DVector<f64>,
+    tau: DVector<f64>,
     jac: Matrix6xX<f64>,
 }
 
@@ -81,12 +82,10 @@ impl HeldLoads {
     /// cost nothing per sample.
     pub fn new(scene: &Scene, rigs: &[Rig]) -> Result<HeldLoads, CarryError> {
         let mut groups: Vec<(Key, Vec<usize>)> = Vec::new();
-        for (i, arm) in scene.arms.iter().enumerate() {
-            let robot = arm.robot.as_ref().expect("a rig has a robot");
-            let key = Key(robot.urdf.clone(), robot.base, robot.root.clone());
-            match groups.iter_mut().find(|(k, _)| *k == key) {
+        for (i, &g) in robot_of_each_arm(scene).iter().enumerate() {
+            match groups.get_mut(g) {
                 Some((_, members)) => members.push(i),
-                None => groups.push((key, vec![i])),
+                None => groups.push((Key::of(&scene.arms[i]), vec![i])),
             }
         }
         let mut out = HeldLoads {
@@ -231,6 +230,7 @@ impl HeldLoads {
             q,
             qd: DVector::zeros(n),
             qdd: DVector::zeros(n),
+            tau: DVector::zeros(n),
             jac,
         });
         Ok(())
@@ -254,7 +254,7 @@ impl HeldLoads {
                 }
             }
             let first = &rigs[body.arms[0].0];
-            let mut tau = body
+            let id = body
                 .model
                 .rnea(
                     &mut body.data,
@@ -264,8 +264,8 @@ impl HeldLoads {
                     gravity,
                     None,
                 )
-                .map_err(|e| eval(first, e))?
-                .clone();
+                .map_err(|e| eval(first, e))?;
+            body.tau.copy_from(id);
             for (i, tool, _) in &body.arms {
                 let arm = &sample.arms[*i];
                 // The wrench the arm applies, moved from its grasp origin to its tool origin.
@@ -276,10 +276,10 @@ impl HeldLoads {
                 body.model
                     .frame_jacobian(&mut body.data, body.q.as_slice(), *tool, &mut body.jac)
                     .map_err(|e| eval(first, e))?;
-                tau.gemv_tr(1.0, &body.jac, &at_tool, 1.0);
+                body.tau.gemv_tr(1.0, &body.jac, &at_tool, 1.0);
             }
             for &(j, report) in &body.held {
-                self.joints[report].torque.keep_max(tau[j].abs(), t);
+                self.joints[report].torque.keep_max(body.tau[j].abs(), t);
             }
         }
         Ok(())
@@ -289,6 +289,30 @@ impl HeldLoads {
 /// Which robot an arm is a chain of: its URDF, base pose and root link.
 #[derive(PartialEq)]
 struct Key(PathBuf, Isometry3<f64>, Option<String>);
+
+impl Key {
+    fn of(arm: &coarm_scene::Arm) -> Key {
+        let robot = arm.robot.as_ref().expect("a rig has a robot");
+        Key(robot.urdf.clone(), robot.base, robot.root.clone())
+    }
+}
+
+/// For each arm, the index of the robot it is a chain of, robots numbered in the order
+/// their first arm comes: arms with the same URDF, base and root share one.
+pub(crate) fn robot_of_each_arm(scene: &Scene) -> Vec<usize> {
+    let mut robots: Vec<Key> = Vec::new();
+    scene
+        .arms
+        .iter()
+        .map(|arm| {
+            let key = Key::of(arm);
+            robots.iter().position(|k| *k == key).unwrap_or_else(|| {
+                robots.push(key);
+                robots.len() - 1
+            })
+        })
+        .collect()
+}
 
 /// The value arm `rig` holds `joint` at: its locked value in the arm's model, else (above the
 /// arm's root, or a branch the arm leaves out) the scene's `locked` value or 0, clamped.
