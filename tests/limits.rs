@@ -238,7 +238,9 @@ fn a_bad_step_exits_2() {
 
 /// On every shipped scene the time-optimal duration along the path lies between the
 /// bound of the rate limits alone (no profile on the grid is faster) and the fastest
-/// uniform timing (one admissible timing of the same path), and its stretches tile it.
+/// uniform timing (one admissible timing of the same path), and its stretches tile it;
+/// the same for the best constant shares, whose timing is no slower than the scene's
+/// and whose shares are shares.
 #[test]
 fn the_time_optimal_duration_lies_between_the_rate_bound_and_the_uniform_one() {
     for name in [
@@ -247,21 +249,38 @@ fn the_time_optimal_duration_lies_between_the_rate_bound_and_the_uniform_one() {
         "board_tilt_and_turn",
     ] {
         let r = limits(&common::scene(name));
-        let t = &r["scene_xi"]["time_optimal"];
-        let optimal = f(&t["duration"]);
-        let uniform = f(&r["scene_xi"]["uniform"]["duration"]);
-        let bound = f(&t["rate_bound"]);
-        assert!(
-            bound > 0.0 && bound <= optimal,
-            "{name}: {bound} vs {optimal}"
-        );
-        assert!(optimal <= uniform, "{name}: {optimal} vs {uniform}");
-        let stretches = t["stretches"].as_array().unwrap();
-        assert_eq!(f(&stretches[0]["from"]), 0.0);
-        assert!((f(&stretches[stretches.len() - 1]["to"]) - optimal).abs() < 1e-12);
-        for w in stretches.windows(2) {
-            assert!((f(&w[0]["to"]) - f(&w[1]["from"])).abs() < 1e-12);
+        let best = f(&r["best_xi"]["time_optimal"]["duration"]);
+        let at_scene = f(&r["scene_xi"]["time_optimal"]["duration"]);
+        assert!(best <= at_scene, "{name}: {best} vs {at_scene}");
+        let xi: Vec<f64> = r["best_xi"]["time_optimal"]["xi"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(f)
+            .collect();
+        assert!(xi.iter().all(|x| *x >= 0.0) && (xi.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        for shares in ["scene_xi", "best_xi"] {
+            time_optimal_within_bounds(name, &r[shares]);
         }
-        assert!(stretches.iter().any(|s| s["kind"] == "torque"), "{name}");
     }
+}
+
+/// One set of shares' time-optimal timing between its bounds, its stretches tiling it.
+fn time_optimal_within_bounds(name: &str, r: &Value) {
+    let t = &r["time_optimal"];
+    let optimal = f(&t["duration"]);
+    let uniform = f(&r["uniform"]["duration"]);
+    let bound = f(&t["rate_bound"]);
+    assert!(
+        bound > 0.0 && bound <= optimal,
+        "{name}: {bound} vs {optimal}"
+    );
+    assert!(optimal <= uniform, "{name}: {optimal} vs {uniform}");
+    let stretches = t["stretches"].as_array().unwrap();
+    assert_eq!(f(&stretches[0]["from"]), 0.0);
+    assert!((f(&stretches[stretches.len() - 1]["to"]) - optimal).abs() < 1e-12);
+    for w in stretches.windows(2) {
+        assert!((f(&w[0]["to"]) - f(&w[1]["from"])).abs() < 1e-12);
+    }
+    assert!(stretches.iter().any(|s| s["kind"] == "torque"), "{name}");
 }

@@ -15,15 +15,27 @@ const SCENES: [&str; 3] = [
 
 /// Runs `coarm retime` on `scene` into `dir`, returning the output path and the exit code.
 fn retime(scene: &str, dir: &Path, margin: &str) -> (PathBuf, Option<i32>, String) {
+    retime_with(scene, dir, margin, &[])
+}
+
+/// `retime` with more arguments.
+fn retime_with(
+    scene: &str,
+    dir: &Path,
+    margin: &str,
+    more: &[&str],
+) -> (PathBuf, Option<i32>, String) {
     let out = dir.join("fast.toml");
-    let r = coarm(&[
+    let mut args = vec![
         "retime",
         scene,
         "-o",
         out.to_str().unwrap(),
         "--margin",
         margin,
-    ]);
+    ];
+    args.extend_from_slice(more);
+    let r = coarm(&args);
     let text = String::from_utf8_lossy(&r.stderr).into_owned();
     (out, r.status.code(), text)
 }
@@ -45,6 +57,18 @@ fn peak_use(scene: &Path) -> (Option<i32>, f64, f64) {
         }
     }
     (out.status.code(), torque, rate)
+}
+
+/// The duration of a retimed scene: its last knot's time minus its first's.
+fn retimed_duration(path: &Path) -> f64 {
+    let doc: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let tables = doc["trajectory"]["retimed"].as_array().unwrap();
+    let t = |table: &toml::Value, last: bool| {
+        let knots = table["knots"].as_array().unwrap();
+        let k = if last { knots.last() } else { knots.first() };
+        k.unwrap()[0].as_float().unwrap()
+    };
+    t(tables.last().unwrap(), true) - t(&tables[0], false)
 }
 
 /// The retimed scene with every time t → t₀ + (t − t₀)/factor (ṡ × factor, dt / factor).
@@ -72,12 +96,27 @@ fn sped_up(path: &Path, factor: f64) -> PathBuf {
 /// them (check samples at its own dt) the error is second order in the grid step: on the
 /// shipped scenes under 1e-4 of the limit, so the true limits hold. Every scene is
 /// time-optimal: some torque or rate reaches 0.999 of its limit.
+///
+/// The same holds for the timing with the best shares (`--best-xi`), which is never
+/// slower than the scene's.
 #[test]
 fn a_retimed_scene_is_within_its_limits_and_2_percent_faster_it_is_not() {
-    for name in SCENES {
+    for (name, more) in SCENES
+        .iter()
+        .flat_map(|n| [(*n, &[][..]), (*n, &["--best-xi"][..])])
+    {
         let dir = tempfile::tempdir().unwrap();
-        let (fast, code, text) = retime(&common::scene(name), dir.path(), "0.001");
-        assert_eq!(code, Some(0), "{name}: {text}");
+        let (fast, code, text) = retime_with(&common::scene(name), dir.path(), "0.001", more);
+        assert_eq!(code, Some(0), "{name} {more:?}: {text}");
+        if !more.is_empty() {
+            let other = tempfile::tempdir().unwrap();
+            let (scene_xi, _, _) = retime(&common::scene(name), other.path(), "0.001");
+            let (best, at_scene) = (retimed_duration(&fast), retimed_duration(&scene_xi));
+            assert!(
+                best <= at_scene * (1.0 + 1e-9),
+                "{name}: {best} vs {at_scene}"
+            );
+        }
         let (code, torque, rate) = peak_use(&fast);
         assert_eq!(code, Some(0), "{name}");
         let bound = 0.999 * (1.0 + 1e-4);

@@ -2,12 +2,13 @@
 //! of each command after the scene and robots are loaded. `limits` samples the carry twice
 //! (nominal and held still), computes the heaviest object and the fastest uniform timing
 //! for the scene's and the best shares, then samples the path (three pipeline steps per
-//! grid point) and runs TOPP-RA; `check` runs the carry once with collision and
-//! singularity tracking. Goal: limits within 3× check.
+//! grid point) and runs TOPP-RA with the scene's shares and in the search for the best
+//! constant shares; `check` runs the carry once with collision and singularity
+//! tracking. Goal: limits within 3× check.
 
-use coarm_carry::limits::Sampled;
 use coarm_carry::limits::path::sample_path;
 use coarm_carry::limits::topp::time_optimal;
+use coarm_carry::limits::{Sampled, best};
 use coarm_robot::PackagePath;
 use coarm_scene::Scene;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -32,11 +33,14 @@ fn limits_vs_check(c: &mut Criterion) {
         b.iter(|| {
             let s = Sampled::gather(&scene, &rigs, &xi, scene.dt).expect("sampled");
             black_box(s.heaviest_fixed().ok());
-            black_box(s.heaviest_best().ok());
             black_box(s.fastest_fixed().ok());
-            black_box(s.fastest_best().ok());
+            let (heaviest, fastest) = (s.heaviest_best(), s.fastest_best());
             let legs = sample_path(&scene, &rigs, &xi, scene.dt).expect("the path");
-            black_box(time_optimal(&s, &legs, 1.0).expect("a timing").duration)
+            let at_scene = time_optimal(&s, &legs, 1.0).expect("a timing");
+            let seeds = best::seeds(&s, heaviest.as_ref().ok(), fastest.as_ref().ok());
+            let found =
+                best::best_time_optimal(&s, &legs, &seeds, 1.0, Some(&at_scene)).expect("shares");
+            black_box(found.expect("a timing").timing.duration)
         })
     });
     group.finish();

@@ -3,13 +3,17 @@
 
 use crate::report::num;
 use crate::{InputError, load_scene};
-use coarm_carry::limits::path::sample_path;
-use coarm_carry::limits::{Binding, BindingKind, Sampled, topp};
+use coarm_carry::limits::path::{LegPath, PathIssue, sample_path};
+use coarm_carry::limits::{Binding, BindingKind, Sampled, best, topp};
 use coarm_carry::xi::shares;
 use coarm_limits::Bound;
-use coarm_limits::scaling::ScalingError;
+use coarm_limits::scaling::{BestScaling, BestShares, ScalingError};
+use coarm_limits::topp::ToppError;
 use serde_json::{Value, json};
 use std::path::PathBuf;
+
+/// Every leg of the path, `None` for a hold.
+type Legs = Vec<Option<LegPath>>;
 
 /// Arguments of `coarm limits`.
 #[derive(clap::Args)]
@@ -33,6 +37,13 @@ pub fn run(args: &Args) -> Result<(), InputError> {
     let sampled = Sampled::gather(&scene, &rigs, &xi, dt)?;
     let mass = scene.object.mass();
     let duration = sampled.duration();
+    let (heaviest, fastest) = (sampled.heaviest_best(), sampled.fastest_best());
+    let seeds = best::seeds(&sampled, heaviest.as_ref().ok(), fastest.as_ref().ok());
+    let legs = sample_path(&scene, &rigs, &xi, dt);
+    let at_scene = legs
+        .as_ref()
+        .ok()
+        .map(|legs| topp::time_optimal(&sampled, legs, 1.0));
     let report = json!({
         "scene": scene.name,
         "samples": sampled.times.len(),
@@ -43,11 +54,12 @@ pub fn run(args: &Args) -> Result<(), InputError> {
             "xi": xi,
             "payload": payload_fixed(&sampled, mass),
             "uniform": uniform_fixed(&sampled, duration),
-            "time_optimal": time_optimal(&scene, &rigs, &sampled, dt, duration),
+            "time_optimal": time_optimal(&legs, &at_scene, duration),
         },
         "best_xi": {
-            "payload": payload_best(&sampled, mass),
-            "uniform": uniform_best(&sampled, duration),
+            "payload": payload_best(&sampled, heaviest, mass),
+            "uniform": uniform_best(&sampled, fastest, duration),
+            "time_optimal": time_optimal_best(&sampled, &legs, &at_scene, &seeds, duration),
         },
     });
     if args.json {
@@ -123,8 +135,8 @@ fn payload_fixed(s: &Sampled, mass: f64) -> Value {
     }
 }
 
-fn payload_best(s: &Sampled, mass: f64) -> Value {
-    match s.heaviest_best() {
+fn payload_best(s: &Sampled, heaviest: Result<BestShares, ScalingError>, mass: f64) -> Value {
+    match heaviest {
         Ok(r) if r.factor.is_finite() => {
             let bindings: Vec<Value> = r
                 .capacities
@@ -159,8 +171,8 @@ fn uniform_fixed(s: &Sampled, duration: f64) -> Value {
     }
 }
 
-fn uniform_best(s: &Sampled, duration: f64) -> Value {
-    match s.fastest_best() {
+fn uniform_best(s: &Sampled, fastest: Result<BestScaling, ScalingError>, duration: f64) -> Value {
+    match fastest {
         Ok(r) => {
             let b = if r.rate_limited {
                 s.fastest_rate()
@@ -182,35 +194,61 @@ fn uniform_best(s: &Sampled, duration: f64) -> Value {
     }
 }
 
+/// The scene's shares' time-optimal timing along its path, if the path was sampled.
+type SceneTiming = Option<Result<topp::TimeOptimal, (usize, ToppError)>>;
+
 /// The time-optimal timing along the scene's path with its shares (TOPP-RA).
-fn time_optimal(
-    scene: &coarm_scene::Scene,
-    rigs: &[coarm_carry::Rig],
+fn time_optimal(legs: &Result<Legs, PathIssue>, at_scene: &SceneTiming, duration: f64) -> Value {
+    match (legs, at_scene) {
+        (Err(e), _) => none(e.to_string()),
+        (Ok(legs), Some(Ok(r))) => timing(r, legs, duration),
+        (Ok(_), Some(Err((leg, e)))) => none(format!("leg {leg}: {e}")),
+        (Ok(_), None) => none("the path was not timed".into()),
+    }
+}
+
+/// The time-optimal timing with the best constant shares the search finds.
+fn time_optimal_best(
     s: &Sampled,
-    dt: f64,
+    legs: &Result<Legs, PathIssue>,
+    at_scene: &SceneTiming,
+    seeds: &[Vec<f64>],
     duration: f64,
 ) -> Value {
-    let legs = match sample_path(scene, rigs, &s.xi, dt) {
+    let legs = match legs {
         Ok(legs) => legs,
         Err(e) => return none(e.to_string()),
     };
-    match topp::time_optimal(s, &legs, 1.0) {
-        Ok(r) => json!({
-            "duration": r.duration,
-            "factor": r.duration / duration,
-            "rate_bound": r.rate_bound,
-            "legs": r.legs.iter().zip(&legs).map(|(t, l)| match (t, l) {
-                (Some(t), Some(l)) => json!({
-                    "nominal": l.nominal,
-                    "duration": t.profile.duration(),
-                    "points": l.s.len(),
-                }),
-                _ => json!({"hold": true, "duration": 0.0}),
-            }).collect::<Vec<Value>>(),
-            "stretches": r.stretches.iter().map(stretch).collect::<Vec<Value>>(),
-        }),
-        Err((leg, e)) => none(format!("leg {leg}: {e}")),
+    let known = at_scene.as_ref().and_then(|r| r.as_ref().ok());
+    match best::best_time_optimal(s, legs, seeds, 1.0, known) {
+        Some(Ok(b)) => {
+            let mut v = timing(&b.timing, legs, duration);
+            v["xi"] = json!(b.xi);
+            v["evaluations"] = json!(b.evaluations);
+            v
+        }
+        Some(Err((leg, e))) => none(format!("leg {leg}: {e}")),
+        None => none(
+            "no admissible timing with any shares tried (the scene's, equal, the best for payload and for uniform speed, and the search's)".into(),
+        ),
     }
+}
+
+fn timing(r: &topp::TimeOptimal, legs: &Legs, duration: f64) -> Value {
+    json!({
+        "duration": r.duration,
+        "factor": r.duration / duration,
+        "rate_bound": r.rate_bound,
+        "legs": r.legs.iter().zip(legs).map(|(t, l)| match (t, l) {
+            (Some(t), Some(l)) => json!({
+                "nominal": l.nominal,
+                "duration": t.profile.duration(),
+                "points": l.s.len(),
+            }),
+            _ => json!({"hold": true, "duration": 0.0}),
+        }).collect::<Vec<Value>>(),
+        "stretches": r.stretches.iter().map(stretch).collect::<Vec<Value>>(),
+    })
 }
 
 fn stretch(st: &topp::Stretch) -> Value {
@@ -234,11 +272,13 @@ fn time_optimal_text(v: &Value) -> String {
     }
     let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
     let mut out = format!(
-        "{:.4} s ({:.4} × today's duration; rate limits alone: ≥ {:.4} s)\n",
+        "{:.4} s ({:.4} × today's duration; rate limits alone: ≥ {:.4} s)",
         f("duration"),
         f("factor"),
         f("rate_bound")
     );
+    out += &shares_text(v);
+    out.push('\n');
     for st in v["stretches"].as_array().into_iter().flatten() {
         let what = match (st["kind"].as_str(), st["bound"].as_str()) {
             (Some("torque"), Some("upper")) => "τ at +τmax",
@@ -258,6 +298,20 @@ fn time_optimal_text(v: &Value) -> String {
         );
     }
     out
+}
+
+/// " with ξ = […]" when the result has its own shares.
+fn shares_text(v: &Value) -> String {
+    match v["xi"].as_array() {
+        Some(xi) => {
+            let xi: Vec<String> = xi
+                .iter()
+                .map(|x| format!("{:.4}", x.as_f64().unwrap_or(f64::NAN)))
+                .collect();
+            format!(" with ξ = [{}]", xi.join(", "))
+        }
+        None => String::new(),
+    }
 }
 
 fn binding_text(b: &Value) -> String {
@@ -284,13 +338,7 @@ fn limit_text(v: &Value, unit: &str, amount: &str, times: &str) -> String {
     let factor = v["factor"].as_f64().unwrap_or(f64::NAN);
     let value = v[amount].as_f64().unwrap_or(f64::NAN);
     let mut out = format!("{value:.4} {unit} ({factor:.4} × {times})");
-    if let Some(xi) = v["xi"].as_array() {
-        let xi: Vec<String> = xi
-            .iter()
-            .map(|x| format!("{:.4}", x.as_f64().unwrap_or(f64::NAN)))
-            .collect();
-        out += &format!(" with ξ = [{}]", xi.join(", "));
-    }
+    out += &shares_text(v);
     out.push('\n');
     let bindings: Vec<&Value> = match v["bindings"].as_array() {
         Some(list) => list.iter().collect(),
@@ -338,5 +386,7 @@ fn text(r: &Value) -> String {
         "duration",
         "today's duration",
     );
+    out += "  time-optimal:     ";
+    out += &time_optimal_text(&r["best_xi"]["time_optimal"]);
     out
 }

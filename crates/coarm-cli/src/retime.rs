@@ -10,9 +10,9 @@
 //! nothing is written.
 
 use crate::{InputError, load_scene};
-use coarm_carry::limits::Sampled;
 use coarm_carry::limits::path::sample_path;
 use coarm_carry::limits::topp::time_optimal;
+use coarm_carry::limits::{Sampled, best};
 use coarm_carry::xi::shares;
 use std::path::{Path, PathBuf};
 
@@ -30,6 +30,11 @@ pub struct Args {
     /// Path grid step (s of nominal time per grid point; default: the scene's `dt`).
     #[arg(long, value_name = "DT")]
     dt: Option<f64>,
+    /// Time the carry with the best constant shares for it (those of `coarm limits`'
+    /// best-shares time-optimal timing, within the derated limits) instead of the scene's;
+    /// the output pins them.
+    #[arg(long)]
+    best_xi: bool,
 }
 
 /// Runs `coarm retime`.
@@ -51,13 +56,31 @@ pub fn run(args: &Args) -> Result<(), InputError> {
             args.scene.display()
         ))
     })?;
-    let timing = time_optimal(&sampled, &legs, 1.0 - args.margin).map_err(|(leg, e)| {
+    let scale = 1.0 - args.margin;
+    let no_timing = |leg: usize, e: coarm_limits::topp::ToppError| {
         InputError(format!(
-            "{}: no time-optimal timing within the limits × {}: leg {leg}: {e}",
+            "{}: no time-optimal timing within the limits × {scale}: leg {leg}: {e}",
             args.scene.display(),
-            1.0 - args.margin
         ))
-    })?;
+    };
+    let (xi, timing) = if args.best_xi {
+        let (heaviest, fastest) = (sampled.heaviest_best(), sampled.fastest_best());
+        let seeds = best::seeds(&sampled, heaviest.as_ref().ok(), fastest.as_ref().ok());
+        let known = time_optimal(&sampled, &legs, scale).ok();
+        match best::best_time_optimal(&sampled, &legs, &seeds, scale, known.as_ref()) {
+            Some(Ok(b)) => (b.xi, b.timing),
+            Some(Err((leg, e))) => return Err(no_timing(leg, e)),
+            None => {
+                return Err(InputError(format!(
+                    "{}: no time-optimal timing within the limits × {scale} with any shares tried",
+                    args.scene.display()
+                )));
+            }
+        }
+    } else {
+        let timing = time_optimal(&sampled, &legs, scale).map_err(|(leg, e)| no_timing(leg, e))?;
+        (xi, timing)
+    };
     let start = scene.trajectory.start();
     let tables: Vec<toml::Value> = timing
         .legs
@@ -89,11 +112,10 @@ pub fn run(args: &Args) -> Result<(), InputError> {
         .map_err(|e| InputError(format!("{}: {e}", args.scene.display())))?;
     write_checked(&args.output, &out)?;
     eprintln!(
-        "{}: {:.4} s → {:.4} s (limits × {}), {} timing table(s)",
+        "{}: {:.4} s → {:.4} s (limits × {scale}), {} timing table(s)",
         args.output.display(),
         nominal,
         timing.duration,
-        1.0 - args.margin,
         timing.legs.iter().flatten().count()
     );
     Ok(())

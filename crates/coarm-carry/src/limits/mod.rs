@@ -384,6 +384,7 @@ impl Sampled {
     }
 }
 
+pub mod best;
 pub mod path;
 pub mod topp;
 

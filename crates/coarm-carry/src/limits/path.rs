@@ -33,6 +33,14 @@ pub struct ArmPath {
     pub b: Vec<f64>,
     /// The rest: gravity, the object's static load, Coulomb friction.
     pub c: Vec<f64>,
+    /// The object's part of `a`, `b` and `c` per unit share: they hold
+    /// `own + ξ_i·unit` (Eq. (3) is linear in ξ_i), so the coefficients of other shares
+    /// follow without sampling again ([`LegPath::reshared`]).
+    pub a_unit: Vec<f64>,
+    /// See `a_unit`.
+    pub b_unit: Vec<f64>,
+    /// See `a_unit`.
+    pub c_unit: Vec<f64>,
     /// Viscous friction per unit ṡ, damping·q′.
     pub viscous: Vec<f64>,
     /// The Coulomb part of `c`, friction·s(q′, q″).
@@ -57,6 +65,8 @@ pub struct LegPath {
     pub end_speeds: (f64, f64),
     /// The leg's nominal duration (s).
     pub nominal: f64,
+    /// The shares the coefficients hold.
+    pub xi: Vec<f64>,
     /// One per arm.
     pub arms: Vec<ArmPath>,
 }
@@ -87,19 +97,88 @@ pub enum PathIssue {
     },
 }
 
-/// The rigid-body torques of every arm at `state` (own − drive + ξ·unit), q̇ and q̈.
-fn rigid(sample: &crate::Sample, xi: &[f64]) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+/// One arm's rigid-body torques at a state: the object's part per unit share, and the
+/// whole with the sampled share.
+struct Rigid {
+    unit: Vec<f64>,
+    tau: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+/// The rigid-body torques of every arm at `state` (own − drive + ξ·unit) and q̈.
+fn rigid(sample: &crate::Sample, xi: &[f64]) -> Vec<Rigid> {
     sample
         .arms
         .iter()
         .zip(xi)
-        .map(|(arm, x)| {
-            let tau = (0..arm.tau.len())
+        .map(|(arm, x)| Rigid {
+            unit: arm.tau_unit.as_slice().to_vec(),
+            tau: (0..arm.tau.len())
                 .map(|j| arm.tau_own[j] - arm.tau_drive[j] + x * arm.tau_unit[j])
-                .collect();
-            (tau, arm.qd.as_slice().to_vec(), arm.qdd.as_slice().to_vec())
+                .collect(),
+            qdd: arm.qdd.as_slice().to_vec(),
         })
         .collect()
+}
+
+impl LegPath {
+    /// The same leg with shares `xi`: only the object's part of the coefficients changes
+    /// (the joint path does not depend on ξ).
+    pub fn reshared(&self, xi: &[f64]) -> LegPath {
+        let mut leg = self.clone();
+        for ((arm, f), t) in leg.arms.iter_mut().zip(&self.xi).zip(xi) {
+            let d = t - f;
+            for (v, u) in [
+                (&mut arm.a, &arm.a_unit),
+                (&mut arm.b, &arm.b_unit),
+                (&mut arm.c, &arm.c_unit),
+            ] {
+                v.iter_mut().zip(u).for_each(|(v, u)| *v += d * u);
+            }
+        }
+        leg.xi = xi.to_vec();
+        leg
+    }
+
+    /// The leg on every `stride`-th grid point (its last point always kept).
+    pub fn coarse(&self, stride: usize) -> LegPath {
+        let points = self.s.len();
+        let stride = stride.max(1);
+        let mut keep: Vec<usize> = (0..points).step_by(stride).collect();
+        if keep.last() != Some(&(points - 1)) {
+            keep.push(points - 1);
+        }
+        let pick = |v: &[f64]| -> Vec<f64> {
+            let n = v.len() / points;
+            keep.iter()
+                .flat_map(|&k| v[k * n..(k + 1) * n].iter().copied())
+                .collect()
+        };
+        LegPath {
+            s: keep.iter().map(|&k| self.s[k]).collect(),
+            end_speeds: self.end_speeds,
+            nominal: self.nominal,
+            xi: self.xi.clone(),
+            arms: self
+                .arms
+                .iter()
+                .map(|a| ArmPath {
+                    a: pick(&a.a),
+                    b: pick(&a.b),
+                    c: pick(&a.c),
+                    a_unit: pick(&a.a_unit),
+                    b_unit: pick(&a.b_unit),
+                    c_unit: pick(&a.c_unit),
+                    viscous: pick(&a.viscous),
+                    coulomb: pick(&a.coulomb),
+                    friction: pick(&a.friction),
+                    dq: pick(&a.dq),
+                    ddq: pick(&a.ddq),
+                    q: pick(&a.q),
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Samples leg `index` of the scene's path on `points` evenly spaced values of s with
@@ -153,11 +232,14 @@ pub fn sample_leg(
         for (i, rig) in rigs.iter().enumerate() {
             let out = &mut arms[i];
             for (j, drive) in rig.model.drives().iter().enumerate() {
-                let (dq, ddq) = (a[i].2[j], b[i].2[j]);
-                out.a.push(a[i].0[j] - c[i].0[j] + drive.armature * dq);
-                out.b.push(b[i].0[j] - c[i].0[j] + drive.armature * ddq);
+                let (dq, ddq) = (a[i].qdd[j], b[i].qdd[j]);
+                out.a.push(a[i].tau[j] - c[i].tau[j] + drive.armature * dq);
+                out.b.push(b[i].tau[j] - c[i].tau[j] + drive.armature * ddq);
+                out.a_unit.push(a[i].unit[j] - c[i].unit[j]);
+                out.b_unit.push(b[i].unit[j] - c[i].unit[j]);
+                out.c_unit.push(c[i].unit[j]);
                 let coulomb = drive.friction * sliding_direction(dq, ddq);
-                out.c.push(c[i].0[j] + coulomb);
+                out.c.push(c[i].tau[j] + coulomb);
                 out.coulomb.push(coulomb);
                 out.friction.push(drive.friction);
                 out.viscous.push(drive.damping * dq);
@@ -171,6 +253,7 @@ pub fn sample_leg(
         s: grid,
         end_speeds: leg.end_speeds(),
         nominal: leg.nominal_duration(),
+        xi: xi.to_vec(),
         arms,
     })
 }

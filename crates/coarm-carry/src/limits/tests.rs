@@ -172,3 +172,68 @@ fn path_torques_are_linear_in_the_path_acceleration_and_speed_squared() {
         }
     }
 }
+
+/// The coefficients of a leg sampled with one set of shares and moved to another
+/// ([`path::LegPath::reshared`]) equal those the pipeline gives when the leg is sampled
+/// with the other shares.
+#[test]
+fn reshared_coefficients_equal_the_pipeline_with_those_shares() {
+    for (name, to) in [
+        ("wang1997_board", vec![0.6, 0.1, 0.3]),
+        ("puma_pair_heavy_box", vec![0.9, 0.1]),
+    ] {
+        let s = scene(name);
+        let rigs = crate::rigs(&s).unwrap();
+        let xi = crate::xi::shares(&s, &rigs).unwrap().xi;
+        let leg = &s.trajectory.legs()[0];
+        let moved = path::sample_leg(&s, &rigs, &xi, leg, 0, 17)
+            .unwrap()
+            .reshared(&to);
+        let fresh = path::sample_leg(&s, &rigs, &to, leg, 0, 17).unwrap();
+        for (m, f) in moved.arms.iter().zip(&fresh.arms) {
+            for (x, y) in [(&m.a, &f.a), (&m.b, &f.b), (&m.c, &f.c)] {
+                for (x, y) in x.iter().zip(y) {
+                    assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "{name}: {x} vs {y}");
+                }
+            }
+        }
+    }
+}
+
+/// With two arms the shares are one number: the search's duration is within 1e-4 of the
+/// smallest of 51 evenly spaced shares timed on the full grid (the search stops at
+/// steps of 1/512 of share, and the duration is flat near its minimum), and no faster
+/// than the bound from the rate limits alone.
+#[test]
+fn the_best_shares_search_finds_the_minimum_of_a_brute_force_scan() {
+    for name in ["puma_pair_heavy_box", "board_tilt_and_turn"] {
+        let s = scene(name);
+        let rigs = crate::rigs(&s).unwrap();
+        let xi = crate::xi::shares(&s, &rigs).unwrap().xi;
+        let sampled = Sampled::gather(&s, &rigs, &xi, s.dt).unwrap();
+        let legs = path::sample_path(&s, &rigs, &xi, s.dt).unwrap();
+        let seeds = best::seeds(&sampled, None, None);
+        let found = best::best_time_optimal(&sampled, &legs, &seeds, 1.0, None)
+            .unwrap()
+            .unwrap();
+        let scan = (0..=50)
+            .map(|k| {
+                let x = k as f64 / 50.0;
+                let legs: Vec<_> = legs
+                    .iter()
+                    .map(|l| l.as_ref().map(|l| l.reshared(&[x, 1.0 - x])))
+                    .collect();
+                topp::time_optimal(&sampled, &legs, 1.0).map_or(f64::INFINITY, |t| t.duration)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let t = found.timing.duration;
+        assert!(scan.is_finite(), "{name}");
+        assert!(
+            t <= scan * (1.0 + 1e-4),
+            "{name}: search {t} vs scan {scan}"
+        );
+        assert!(t >= found.timing.rate_bound, "{name}");
+        assert!((found.xi.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!(found.xi.iter().all(|x| *x >= 0.0));
+    }
+}

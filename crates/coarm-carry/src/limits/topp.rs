@@ -198,6 +198,18 @@ fn constraints(
 
 /// The time-optimal profile of one leg with every limit × `scale` (1 − margin).
 pub fn leg_profile(s: &Sampled, leg: &LegPath, scale: f64) -> Result<LegTiming, ToppError> {
+    leg_profile_with(s, leg, scale, VISCOUS_PASSES)
+}
+
+/// [`leg_profile`] with `passes` conservative passes for viscous friction (0: viscous
+/// friction left out, a timing that may break a limit by the viscous torque: for
+/// comparing shares, not for use).
+fn leg_profile_with(
+    s: &Sampled,
+    leg: &LegPath,
+    scale: f64,
+    passes: usize,
+) -> Result<LegTiming, ToppError> {
     let (v0, v1) = leg.end_speeds;
     let options = Options {
         x_start: v0 * v0,
@@ -207,7 +219,7 @@ pub fn leg_profile(s: &Sampled, leg: &LegPath, scale: f64) -> Result<LegTiming, 
     let mut profile = solve(&constraints(s, leg, scale, None)?, &options)?;
     let damped = leg.arms.iter().any(|a| a.viscous.iter().any(|d| *d != 0.0));
     if damped {
-        for _ in 0..VISCOUS_PASSES {
+        for _ in 0..passes {
             profile = solve(&constraints(s, leg, scale, Some(&profile.x))?, &options)?;
         }
     }
@@ -232,6 +244,7 @@ pub fn time_optimal(
     scale: f64,
 ) -> Result<TimeOptimal, (usize, ToppError)> {
     let (torques, rates) = (torque_joints(s), rate_joints(s));
+
     let mut out = TimeOptimal {
         legs: Vec::new(),
         duration: 0.0,
@@ -275,4 +288,23 @@ pub fn time_optimal(
         out.legs.push(Some(timing));
     }
     Ok(out)
+}
+
+/// The total duration of the time-optimal timing with viscous friction left out (see
+/// [`leg_profile_with`]): what the search for the best shares compares.
+pub fn rigid_duration(
+    s: &Sampled,
+    legs: &[Option<LegPath>],
+    scale: f64,
+) -> Result<f64, (usize, ToppError)> {
+    let mut total = 0.0;
+    for (i, leg) in legs.iter().enumerate() {
+        if let Some(leg) = leg {
+            total += leg_profile_with(s, leg, scale, 0)
+                .map_err(|e| (i, e))?
+                .profile
+                .duration();
+        }
+    }
+    Ok(total)
 }
