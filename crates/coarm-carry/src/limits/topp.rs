@@ -290,8 +290,9 @@ pub fn time_optimal(
     Ok(out)
 }
 
-/// The total duration of the time-optimal timing with viscous friction left out (see
-/// [`leg_profile_with`]): what the search for the best shares compares.
+/// The total duration of the time-optimal timing with viscous friction left out (a
+/// timing that may break a limit by the viscous torque): what the search for the best
+/// shares compares, not a timing to use.
 pub fn rigid_duration(
     s: &Sampled,
     legs: &[Option<LegPath>],
