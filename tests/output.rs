@@ -284,3 +284,30 @@ fn man_prints_roff_and_writes_a_page_per_command() {
     let check = std::fs::read_to_string(dir.path().join("coarm-check.1")).unwrap();
     assert!(check.contains("\\-\\-watch"), "{check}");
 }
+
+/// A reader that stops early (`coarm trace … | head -1`) ends coarm quietly: no panic
+/// message, killed by SIGPIPE as Unix tools are, not a crash.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_coarm"))
+        .args(["trace", &scene("wang1997_board")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("coarm runs");
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with('{'), "{first}");
+    // The reader is dropped: the rest of the megabyte of records meets a closed pipe.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // SIGPIPE is signal 13 on Linux and the BSDs.
+    assert_eq!(out.status.signal(), Some(13), "{:?}", out.status);
+}

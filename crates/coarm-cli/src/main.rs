@@ -169,7 +169,19 @@ pub fn scene_xi(scene: &Scene) -> Result<Vec<f64>, InputError> {
     }
 }
 
+/// Rust ignores SIGPIPE, so printing into a closed pipe (`coarm check --json | head`)
+/// would panic; with the default action the process ends quietly, as Unix tools do.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any other thread exists; SIG_DFL is
+    // a valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    default_sigpipe();
     ui::apply_color_before_parsing(std::env::args_os());
     let cli = Cli::parse();
     ui::apply(&cli.global);
