@@ -240,6 +240,10 @@ fn a_new_scene_passes_check_and_holds_the_scara_s_tool_vertical() {
         text.contains("urdf = \"") && text.contains("# placed by coarm place"),
         "{text}"
     );
+    // The editor directive, and the schema it names beside the scene, as `coarm schema`.
+    assert!(text.starts_with("#:schema ./scene.schema.json\n"), "{text}");
+    let schema = std::fs::read(dir.path().join("scene.schema.json")).unwrap();
+    assert_eq!(schema, coarm(&["schema"]).stdout);
 }
 
 #[test]

@@ -43,6 +43,9 @@ pub struct Args {
     floor: Option<f64>,
 }
 
+/// The schema's file name, beside the scene (as in `scenes/`).
+const SCHEMA_FILE: &str = "scene.schema.json";
+
 /// Runs `coarm new`: exit 0 when the written scene passes `coarm check`, 1 when no
 /// placement found makes it pass (the scene is written, and why is printed).
 pub fn run(args: &Args) -> Result<ExitCode, InputError> {
@@ -88,7 +91,16 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
         ..Requirements::default()
     };
     let created = create(&spec, &args.output, args.floor, req).map_err(to_input)?;
-    write_whole(&args.output, &created.text)?;
+    // An editor's TOML language server (taplo) completes and checks the scene from the
+    // schema beside it; an existing schema file is left as it is.
+    write_whole(
+        &args.output,
+        &format!("#:schema ./{SCHEMA_FILE}\n{}", created.text),
+    )?;
+    let schema = args.output.with_file_name(SCHEMA_FILE);
+    if !schema.exists() {
+        write_whole(&schema, &coarm_scene::json_schema())?;
+    }
     let seconds = clock.elapsed().as_secs_f64();
     print!(
         "{}",
