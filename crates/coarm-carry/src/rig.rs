@@ -138,6 +138,9 @@ impl Rig {
                 arm: self.name.clone(),
                 error: Box::new(error),
             })?;
+        if self.orientation_checked_by_ik() {
+            return Ok((iterations, reached));
+        }
         let tilt = reached.rotation.angle_to(&target.rotation);
         if tilt > ORIENTATION_TOLERANCE {
             return Err(CarryError::CannotFollow {
@@ -148,6 +151,15 @@ impl Rig {
             });
         }
         Ok((iterations, reached))
+    }
+
+    /// Whether a solution of the IK already holds the orientation within
+    /// [`ORIENTATION_TOLERANCE`]: its task has every rotation row and a tolerance at
+    /// least as tight (its orientation error is the angle of R* Rᵀ, as the tilt is).
+    fn orientation_checked_by_ik(&self) -> bool {
+        let options = self.ik.options();
+        options.mask[3..].iter().all(|&row| row)
+            && options.orientation_tolerance <= ORIENTATION_TOLERANCE
     }
 
     /// Number of joints.

@@ -23,9 +23,10 @@ fn masked_rows(mask: &[bool; 6]) -> ([usize; 6], usize) {
 fn packed_rows(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
     let (rows, k) = masked_rows(mask);
     let mut a = Matrix6::zeros();
-    for (i, &r) in rows[..k].iter().enumerate() {
-        for c in 0..jac.ncols() {
-            a[(i, c)] = jac[(r, c)];
+    for (packed, col) in a.column_iter_mut().zip(jac.as_slice().chunks_exact(6)) {
+        let mut packed = packed;
+        for (i, &r) in rows[..k].iter().enumerate() {
+            packed[i] = col[r];
         }
     }
     (a, k)
@@ -45,40 +46,51 @@ fn pad(mut g: Matrix6<f64>, size: usize) -> Matrix6<f64> {
 /// arm has too few joints, damped by a vanishing δ when singular. Stack only.
 enum TaskFactor {
     Square(SquareLu),
-    /// x = Aᵀ (A Aᵀ)⁻¹ b.
-    LeastNorm(nalgebra::Cholesky<f64, nalgebra::U6>),
+    /// x = Aᵀ (A Aᵀ)⁻¹ b, A the packed rows.
+    LeastNorm(Matrix6<f64>, nalgebra::Cholesky<f64, nalgebra::U6>),
     /// x = (Aᵀ A + δI)⁻¹ Aᵀ b.
-    LeastSquares(nalgebra::Cholesky<f64, nalgebra::U6>),
+    LeastSquares(Matrix6<f64>, nalgebra::Cholesky<f64, nalgebra::U6>),
 }
 
 impl TaskFactor {
-    fn new(a: &Matrix6<f64>, k: usize, n: usize) -> Self {
+    /// The factors of the task rows `rows` (k of them) of `jac` (n ≤ 6 columns).
+    fn new(jac: &Matrix6xX<f64>, mask: &[bool; 6], (rows, k): ([usize; 6], usize)) -> Self {
+        let n = jac.ncols();
+        if k == n {
+            let cols = jac.as_slice();
+            if let Some(lu) = SquareLu::from_entries(k, |i, j| cols[6 * j + rows[i]]) {
+                return TaskFactor::Square(lu);
+            }
+        }
+        let (a, _) = packed_rows(jac, mask);
         let damped = || {
             let g = a.transpose() * a;
             let damping = 1e-12 * (1.0 + g.trace());
             let g = pad(g + Matrix6::identity() * damping, n);
             TaskFactor::LeastSquares(
+                a,
                 g.cholesky()
                     .expect("damped Gram matrix is positive definite"),
             )
         };
         if k == n {
-            SquareLu::new(a, k).map_or_else(damped, TaskFactor::Square)
+            damped()
         } else if k < n {
             pad(a * a.transpose(), k)
                 .cholesky()
-                .map_or_else(damped, TaskFactor::LeastNorm)
+                .map_or_else(damped, |c| TaskFactor::LeastNorm(a, c))
         } else {
             let g = pad(a.transpose() * a, n);
-            g.cholesky().map_or_else(damped, TaskFactor::LeastSquares)
+            g.cholesky()
+                .map_or_else(damped, |c| TaskFactor::LeastSquares(a, c))
         }
     }
 
-    fn solve(&self, a: &Matrix6<f64>, b: &Vector6<f64>) -> Vector6<f64> {
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         match self {
             TaskFactor::Square(lu) => lu.solve(b),
-            TaskFactor::LeastNorm(c) => a.transpose() * c.solve(b),
-            TaskFactor::LeastSquares(c) => c.solve(&(a.transpose() * b)),
+            TaskFactor::LeastNorm(a, c) => a.transpose() * c.solve(b),
+            TaskFactor::LeastSquares(a, c) => c.solve(&(a.transpose() * b)),
         }
     }
 }
@@ -86,8 +98,10 @@ impl TaskFactor {
 /// LU factors with partial pivoting (P A = L U, L unit lower) of the k × k block at the
 /// top left of a 6 × 6 matrix, on the stack (Golub & Van Loan, *Matrix Computations*,
 /// 4th ed., Algorithm 3.4.1); only the block is touched, so a 4-joint task costs a 4 × 4.
+/// The block's rows are kept as arrays and the pivots as reciprocals: a solve multiplies.
 struct SquareLu {
-    lu: Matrix6<f64>,
+    /// Row i of L \ U (L's unit diagonal left out; U's diagonal holds 1 / u_ii).
+    lu: [[f64; 6]; 6],
     /// Row i of P A is row `perm[i]` of A.
     perm: [usize; 6],
     k: usize,
@@ -95,54 +109,100 @@ struct SquareLu {
 
 impl SquareLu {
     /// `None` if a pivot is exactly zero (A singular), as `nalgebra::LU::is_invertible`.
+    #[cfg(test)]
     fn new(a: &Matrix6<f64>, k: usize) -> Option<Self> {
-        let mut lu = *a;
+        Self::from_entries(k, |i, j| a[(i, j)])
+    }
+
+    /// The factors of the k × k matrix with entries `entry(i, j)`; `None` if singular.
+    #[inline]
+    fn from_entries(k: usize, entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
+        // One instance per block size: its loops are unrolled, its indices checked at compile time.
+        match k {
+            6 => Self::factor::<6>(entry),
+            5 => Self::factor::<5>(entry),
+            4 => Self::factor::<4>(entry),
+            3 => Self::factor::<3>(entry),
+            2 => Self::factor::<2>(entry),
+            1 => Self::factor::<1>(entry),
+            _ => None,
+        }
+    }
+
+    // Indices as in the algorithm's statement: rows r, c and columns j of one array.
+    #[allow(clippy::needless_range_loop)]
+    #[inline]
+    fn factor<const K: usize>(entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
+        let mut lu = [[0.0; 6]; 6];
+        for (i, row) in lu.iter_mut().enumerate().take(K) {
+            for (j, x) in row.iter_mut().enumerate().take(K) {
+                *x = entry(i, j);
+            }
+        }
         let mut perm = [0, 1, 2, 3, 4, 5];
-        for c in 0..k {
+        for c in 0..K {
             let mut p = c;
-            for r in c + 1..k {
-                if lu[(r, c)].abs() > lu[(p, c)].abs() {
+            for r in c + 1..K {
+                if lu[r][c].abs() > lu[p][c].abs() {
                     p = r;
                 }
             }
-            if lu[(p, c)] == 0.0 {
+            if lu[p][c] == 0.0 {
                 return None;
             }
             if p != c {
-                lu.swap_rows(p, c);
+                // Entry by entry: a whole-row swap of a dynamic index is a call to memcpy.
+                for j in 0..K {
+                    let t = lu[p][j];
+                    lu[p][j] = lu[c][j];
+                    lu[c][j] = t;
+                }
                 perm.swap(p, c);
             }
-            let d = lu[(c, c)];
-            for r in c + 1..k {
-                let f = lu[(r, c)] / d;
-                lu[(r, c)] = f;
-                for j in c + 1..k {
-                    lu[(r, j)] -= f * lu[(c, j)];
+            let inv = 1.0 / lu[c][c];
+            lu[c][c] = inv;
+            for r in c + 1..K {
+                let f = lu[r][c] * inv;
+                lu[r][c] = f;
+                for j in c + 1..K {
+                    lu[r][j] -= f * lu[c][j];
                 }
             }
         }
-        Some(SquareLu { lu, perm, k })
+        Some(SquareLu { lu, perm, k: K })
     }
 
     /// x with A x = b on the block (zero below it).
     fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        let (lu, k) = (&self.lu, self.k);
-        let mut x = Vector6::zeros();
-        for i in 0..k {
+        match self.k {
+            6 => self.substitute::<6>(b),
+            5 => self.substitute::<5>(b),
+            4 => self.substitute::<4>(b),
+            3 => self.substitute::<3>(b),
+            2 => self.substitute::<2>(b),
+            _ => self.substitute::<1>(b),
+        }
+    }
+
+    #[allow(clippy::needless_range_loop)]
+    fn substitute<const K: usize>(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let lu = &self.lu;
+        let mut x = [0.0; 6];
+        for i in 0..K {
             let mut v = b[self.perm[i]];
             for j in 0..i {
-                v -= lu[(i, j)] * x[j];
+                v -= lu[i][j] * x[j];
             }
             x[i] = v;
         }
-        for i in (0..k).rev() {
+        for i in (0..K).rev() {
             let mut v = x[i];
-            for j in i + 1..k {
-                v -= lu[(i, j)] * x[j];
+            for j in i + 1..K {
+                v -= lu[i][j] * x[j];
             }
-            x[i] = v / lu[(i, i)];
+            x[i] = v * lu[i][i];
         }
-        x
+        Vector6::from(x)
     }
 }
 
@@ -151,28 +211,21 @@ impl SquareLu {
 pub(crate) struct Task<'j> {
     jac: &'j Matrix6xX<f64>,
     mask: &'j [bool; 6],
-    a: Matrix6<f64>,
+    /// The masked rows and their count.
+    rows: ([usize; 6], usize),
     /// `None` for more than 6 joints (the allocating path).
     factor: Option<TaskFactor>,
 }
 
 impl<'j> Task<'j> {
     pub(crate) fn new(jac: &'j Matrix6xX<f64>, mask: &'j [bool; 6]) -> Self {
-        let n = jac.ncols();
-        if n > 6 {
-            return Task {
-                jac,
-                mask,
-                a: Matrix6::zeros(),
-                factor: None,
-            };
-        }
-        let (a, k) = packed_rows(jac, mask);
+        let rows = masked_rows(mask);
+        let factor = (jac.ncols() <= 6).then(|| TaskFactor::new(jac, mask, rows));
         Task {
             jac,
             mask,
-            a,
-            factor: Some(TaskFactor::new(&a, k, n)),
+            rows,
+            factor,
         }
     }
 
@@ -182,14 +235,31 @@ impl<'j> Task<'j> {
         let Some(factor) = &self.factor else {
             return solve_task_redundant(self.jac, rhs, self.mask, x);
         };
-        let (rows, k) = masked_rows(self.mask);
+        let (rows, k) = &self.rows;
         let mut b = Vector6::zeros();
-        for (i, &r) in rows[..k].iter().enumerate() {
+        for (i, &r) in rows[..*k].iter().enumerate() {
             b[i] = rhs[r];
         }
-        x.copy_from(&factor.solve(&self.a, &b).rows(0, self.jac.ncols()));
-        (self.jac * &*x - rhs).norm()
+        let solution = factor.solve(&b);
+        let n = self.jac.ncols();
+        x.as_mut_slice().copy_from_slice(&solution.as_slice()[..n]);
+        residual(self.jac, x.as_slice(), rhs)
     }
+}
+
+/// |J x − rhs|, J's columns accumulated in order (no temporary matrix).
+fn residual(jac: &Matrix6xX<f64>, x: &[f64], rhs: &Vector6<f64>) -> f64 {
+    let mut r = [0.0; 6];
+    for (col, &xc) in jac.as_slice().chunks_exact(6).zip(x) {
+        for (ri, &j) in r.iter_mut().zip(col) {
+            *ri += j * xc;
+        }
+    }
+    r.iter()
+        .zip(rhs.iter())
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// [`Task::solve`] for more than 6 joints: the least-norm solution (allocates).
