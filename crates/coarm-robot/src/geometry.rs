@@ -38,6 +38,12 @@ pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
     ) * 0.5;
     let s = v.norm();
     let c = 0.5 * (r.trace() - 1.0);
+    if s < 1e-5 && c > 0.5 {
+        // θ = atan(s / c) < 1e-4, and atan x = x (1 − x²/3 + …): s / c stands for θ in
+        // the factor below to a relative 1e-10 of its 1e-11 correction (no atan2 call).
+        let t = s / c;
+        return v * (1.0 + t * t / 6.0);
+    }
     let theta = s.atan2(c);
     if theta < 1e-4 {
         // θ / sin θ = 1 + θ²/6 + O(θ⁴)
@@ -61,4 +67,28 @@ pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
         a = -a;
     }
     a * theta
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Unit;
+
+    /// Against nalgebra's axis–angle construction, across the small-angle shortcut
+    /// (θ < 1e-5), the series branch (θ < 1e-4), the general formula and near π.
+    #[test]
+    fn the_log_map_inverts_an_axis_angle_rotation() {
+        let axis = Unit::new_normalize(Vector3::new(0.3, -0.8, 0.5));
+        for theta in [
+            1e-12, 3e-9, 2e-6, 9.9e-6, 1.1e-5, 5e-5, 2e-4, 0.7, 2.5, 3.1,
+        ] {
+            let r = Rotation3::from_axis_angle(&axis, theta);
+            let log = rotation_log(r.matrix());
+            let expected = axis.into_inner() * theta;
+            assert!(
+                (log - expected).norm() <= 1e-14 * theta.max(1e-2),
+                "θ = {theta}: {log} against {expected}"
+            );
+        }
+    }
 }
