@@ -142,8 +142,8 @@ impl SquareLu {
         let mut perm = [0, 1, 2, 3, 4, 5];
         for c in 0..K {
             let mut p = c;
-            for r in c + 1..K {
-                if lu[r][c].abs() > lu[p][c].abs() {
+            for r in 0..K {
+                if r > c && lu[r][c].abs() > lu[p][c].abs() {
                     p = r;
                 }
             }
@@ -161,11 +161,17 @@ impl SquareLu {
             }
             let inv = 1.0 / lu[c][c];
             lu[c][c] = inv;
-            for r in c + 1..K {
-                let f = lu[r][c] * inv;
-                lu[r][c] = f;
-                for j in c + 1..K {
-                    lu[r][j] -= f * lu[c][j];
+            let pivot = lu[c];
+            // Constant bounds and a test on the index: the compiler unrolls and folds them.
+            for r in 0..K {
+                if r > c {
+                    let f = lu[r][c] * inv;
+                    lu[r][c] = f;
+                    for j in 0..K {
+                        if j > c {
+                            lu[r][j] -= f * pivot[j];
+                        }
+                    }
                 }
             }
         }
@@ -190,15 +196,19 @@ impl SquareLu {
         let mut x = [0.0; 6];
         for i in 0..K {
             let mut v = b[self.perm[i]];
-            for j in 0..i {
-                v -= lu[i][j] * x[j];
+            for j in 0..K {
+                if j < i {
+                    v -= lu[i][j] * x[j];
+                }
             }
             x[i] = v;
         }
         for i in (0..K).rev() {
             let mut v = x[i];
-            for j in i + 1..K {
-                v -= lu[i][j] * x[j];
+            for j in 0..K {
+                if j > i {
+                    v -= lu[i][j] * x[j];
+                }
             }
             x[i] = v * lu[i][i];
         }
