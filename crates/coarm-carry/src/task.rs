@@ -296,20 +296,93 @@ fn solve_task_redundant(
 
 /// The part of `w` with no joint torque (Jᵀ w = 0): w − J (JᵀJ)⁺ Jᵀ w; zero for arms
 /// of 6 joints or more, whose Jacobian spans every wrench unless singular.
+#[allow(clippy::needless_range_loop)]
 pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6<f64> {
     let n = jac.ncols().min(6);
     let (a, _) = packed_rows(jac, &[true; 6]);
-    let jt_w = a.transpose() * w;
-    let y = pad(a.transpose() * a, n)
-        .cholesky()
-        .map(|c| c.solve(&jt_w))
-        .unwrap_or_else(|| {
-            a.transpose()
-                .svd(true, true)
-                .solve(w, 1e-12)
-                .expect("SVD solves")
-        });
+    // Jᵀ w and JᵀJ on the n columns only, then y = (JᵀJ)⁻¹ Jᵀ w on the stack.
+    let mut jt_w = [0.0; 6];
+    let mut gram = [[0.0; 6]; 6];
+    for i in 0..n {
+        let ci = a.column(i);
+        jt_w[i] = ci.dot(w);
+        for j in 0..=i {
+            let g = ci.dot(&a.column(j));
+            gram[i][j] = g;
+            gram[j][i] = g;
+        }
+    }
+    let y = match n {
+        1 => cholesky_solve::<1>(&gram, &jt_w),
+        2 => cholesky_solve::<2>(&gram, &jt_w),
+        3 => cholesky_solve::<3>(&gram, &jt_w),
+        4 => cholesky_solve::<4>(&gram, &jt_w),
+        5 => cholesky_solve::<5>(&gram, &jt_w),
+        _ => cholesky_solve::<6>(&gram, &jt_w),
+    }
+    .unwrap_or_else(|| {
+        a.transpose()
+            .svd(true, true)
+            .solve(w, 1e-12)
+            .expect("SVD solves")
+    });
     w - a * y
+}
+
+/// x with G x = b for the K × K top-left block of a symmetric `g`, by its Cholesky factor
+/// G = L Lᵀ (Golub & Van Loan, *Matrix Computations*, 4th ed., Algorithm 4.2.1), zero
+/// below the block; `None` when a pivot is not positive (G not positive definite to
+/// rounding), as `nalgebra::Cholesky::new`.
+#[allow(clippy::needless_range_loop)]
+fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vector6<f64>> {
+    let mut l = [[0.0; 6]; 6];
+    // 1 / l_jj, so that the substitutions multiply.
+    let mut inv = [0.0; 6];
+    for j in 0..K {
+        let mut d = g[j][j];
+        for k in 0..K {
+            if k < j {
+                d -= l[j][k] * l[j][k];
+            }
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let ljj = d.sqrt();
+        inv[j] = 1.0 / ljj;
+        l[j][j] = ljj;
+        for i in 0..K {
+            if i > j {
+                let mut v = g[i][j];
+                for k in 0..K {
+                    if k < j {
+                        v -= l[i][k] * l[j][k];
+                    }
+                }
+                l[i][j] = v * inv[j];
+            }
+        }
+    }
+    let mut x = [0.0; 6];
+    for i in 0..K {
+        let mut v = b[i];
+        for k in 0..K {
+            if k < i {
+                v -= l[i][k] * x[k];
+            }
+        }
+        x[i] = v * inv[i];
+    }
+    for i in (0..K).rev() {
+        let mut v = x[i];
+        for k in 0..K {
+            if k > i {
+                v -= l[k][i] * x[k];
+            }
+        }
+        x[i] = v * inv[i];
+    }
+    Some(Vector6::from(x))
 }
 
 /// Smallest singular value of the masked task Jacobian, one sample at a time.
@@ -393,6 +466,31 @@ pub(crate) mod tests {
         let mut singular = a;
         singular.set_row(2, &a.row(1));
         assert!(SquareLu::new(&singular, 6).is_none());
+    }
+
+    #[test]
+    fn the_stack_cholesky_solves_as_nalgebra_s_and_sees_an_indefinite_block() {
+        let j4 = with_singular_values(&[3.0, 2.0, 0.5, 1.5], 0.3);
+        let g4 = j4.transpose() * &j4;
+        let mut g = [[0.0; 6]; 6];
+        for (i, row) in g.iter_mut().enumerate().take(4) {
+            for (j, x) in row.iter_mut().enumerate().take(4) {
+                *x = g4[(i, j)];
+            }
+        }
+        let b = [0.3, -1.0, 0.2, 0.5, 0.0, 0.0];
+        let x = cholesky_solve::<4>(&g, &b).expect("positive definite");
+        let expected = g4
+            .cholesky()
+            .unwrap()
+            .solve(&DVector::from_column_slice(&b[..4]));
+        for i in 0..4 {
+            assert!((x[i] - expected[i]).abs() < 1e-12, "entry {i}");
+        }
+        assert_eq!(&x.as_slice()[4..], &[0.0, 0.0]);
+        // Swap the sign of a diagonal entry: no longer positive definite.
+        g[2][2] = -g[2][2];
+        assert!(cholesky_solve::<4>(&g, &b).is_none());
     }
 
     #[test]
