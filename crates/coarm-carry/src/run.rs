@@ -315,15 +315,26 @@ impl Work {
     /// q + q̇ Δt + ½ q̈ Δt² + ⅙ q⃛ Δt³, q⃛ from the last two q̈ (left out until there are two).
     fn advance_seed(&mut self, t: f64, previous: &ArmSample) {
         let dt = t - self.t_prev;
-        self.q_guess.copy_from(&previous.q);
-        self.q_guess.axpy(dt, &previous.qd, 1.0);
-        self.q_guess.axpy(0.5 * dt * dt, &previous.qdd, 1.0);
-        if self.dt_before > 0.0 {
-            let c = dt * dt * dt / (6.0 * self.dt_before);
-            self.q_guess.axpy(c, &previous.qdd, 1.0);
-            self.q_guess.axpy(-c, &self.qdd_before, 1.0);
+        let half_dt2 = 0.5 * dt * dt;
+        // q⃛ Δt³/6 as c (q̈ − q̈_before), added term by term; c = 0 until there are two q̈.
+        let c = if self.dt_before > 0.0 {
+            dt * dt * dt / (6.0 * self.dt_before)
+        } else {
+            0.0
+        };
+        let third = self.dt_before > 0.0;
+        // One pass over the joints (the terms in the same order as one vector update each).
+        for j in 0..self.q_guess.len() {
+            let (qdd, qdd_before) = (previous.qdd[j], self.qdd_before[j]);
+            let mut g = dt * previous.qd[j] + previous.q[j];
+            g += half_dt2 * qdd;
+            if third {
+                g += c * qdd;
+                g += -c * qdd_before;
+            }
+            self.q_guess[j] = g;
+            self.qdd_before[j] = qdd;
         }
-        self.qdd_before.copy_from(&previous.qdd);
         self.dt_before = dt;
     }
 }
@@ -425,17 +436,20 @@ fn load_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: &Inputs) -> Result<
             None,
         )
         .map_err(|e| evaluation(rig, e))?;
-    out.tau_own.copy_from(tau_own);
     rig.model
         .drive_torques(out.qd.as_slice(), out.qdd.as_slice(), &mut out.tau_drive)
         .map_err(|e| evaluation(rig, e))?;
-    out.tau_own += &out.tau_drive;
     // The wrench the robot applies, moved from the grasp origin to the tool origin.
     let lever = out.grasp_pose.translation.vector - out.tool_pose.translation.vector;
     let unit_at_tool = stack(&x.unit.force, &(x.unit.moment + lever.cross(&x.unit.force)));
-    out.tau_unit.gemv_tr(1.0, &w.jac, &unit_at_tool, 0.0);
-    out.tau.copy_from(&out.tau_own);
-    out.tau.axpy(x.xi, &out.tau_unit, 1.0);
+    // One pass over the joints: τ_own, τ_unit = column j of J · w_unit, τ.
+    for (j, column) in w.jac.column_iter().enumerate() {
+        let own = tau_own[j] + out.tau_drive[j];
+        let unit = column.dot(&unit_at_tool);
+        out.tau_own[j] = own;
+        out.tau_unit[j] = unit;
+        out.tau[j] = x.xi * unit + own;
+    }
     out.wrench_world = Wrench::new(x.unit.force * x.xi, x.unit.moment * x.xi);
     out.structural = if rig.dof() < 6 {
         let carried = structural_part(&w.jac, &(unit_at_tool * x.xi));
