@@ -79,9 +79,7 @@ mod tests {
     #[test]
     fn the_log_map_inverts_an_axis_angle_rotation() {
         let axis = Unit::new_normalize(Vector3::new(0.3, -0.8, 0.5));
-        for theta in [
-            1e-12, 3e-9, 2e-6, 9.9e-6, 1.1e-5, 5e-5, 2e-4, 0.7, 2.5, 3.1,
-        ] {
+        for theta in [1e-12, 3e-9, 2e-6, 9.9e-6, 1.1e-5, 5e-5, 2e-4, 0.7, 2.5, 3.1] {
             let r = Rotation3::from_axis_angle(&axis, theta);
             let log = rotation_log(r.matrix());
             let expected = axis.into_inner() * theta;
