@@ -7,9 +7,8 @@ pub use crate::run::IkIssue;
 use crate::singular::SingularityWatch;
 use crate::xi::ArmEvidence;
 use crate::{ArmSample, CarryError, Rig, Run};
-use coarm_robot::{Data, Joint, PackagePath};
+use coarm_robot::{Joint, PackagePath};
 use coarm_scene::Scene;
-use nalgebra::Matrix6xX;
 
 /// A peak value and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -313,36 +312,6 @@ impl Report {
     }
 }
 
-/// Each arm's kinematics at the sample's q, computed once for the collision test and
-/// the singularity watch: the link frames (in `data`) and the tool's Jacobian.
-struct ArmKinematics {
-    data: Vec<Data>,
-    jac: Vec<Matrix6xX<f64>>,
-}
-
-impl ArmKinematics {
-    fn new(rigs: &[Rig]) -> Self {
-        ArmKinematics {
-            data: rigs.iter().map(|r| r.model.new_data()).collect(),
-            jac: rigs.iter().map(|r| Matrix6xX::zeros(r.dof())).collect(),
-        }
-    }
-
-    fn update(&mut self, rigs: &[Rig], arms: &[ArmSample]) -> Result<(), CarryError> {
-        for (((rig, arm), data), jac) in
-            rigs.iter().zip(arms).zip(&mut self.data).zip(&mut self.jac)
-        {
-            rig.model
-                .frame_jacobian(data, arm.q.as_slice(), rig.tool, jac)
-                .map_err(|e| CarryError::Evaluation {
-                    arm: rig.name.clone(),
-                    error: Box::new(e),
-                })?;
-        }
-        Ok(())
-    }
-}
-
 /// Evaluates the carry with shares `xi` at every `dt` and gathers the report (collision
 /// meshes found through `packages`); `progress(done, total)` is called as samples complete.
 ///
@@ -366,19 +335,19 @@ pub fn check(
     let mut evidence: Vec<ArmEvidence> = rigs.iter().map(ArmEvidence::new).collect();
     let mut collisions = Collisions::new(scene, rigs, packages)?;
     let mut held = HeldLoads::new(scene, rigs)?;
-    let mut kinematics = ArmKinematics::new(rigs);
     let mut watches = vec![SingularityWatch::default(); rigs.len()];
     let mut run = Run::new(scene, rigs, xi, dt)?;
     let mut samples = 0;
-    while let Some(sample) = run.next_sample()? {
+    while run.next_sample()?.is_some() {
+        // The step's own kinematics: its workspaces hold every frame at the sample's q.
+        let sample = run.last_sample();
         let t = sample.object.t;
-        kinematics.update(rigs, &sample.arms)?;
         for (k, ((report, arm), rig)) in arms.iter_mut().zip(&sample.arms).zip(rigs).enumerate() {
             evidence[k].add(rig, arm);
             report.add(arm, t);
-            watches[k].add(&kinematics.jac[k], &rig.ik.options().mask, t);
+            watches[k].add(run.kinematics(k).1, &rig.ik.options().mask, t);
         }
-        collisions.add(rigs, &kinematics.data, sample)?;
+        collisions.add(rigs, |i| run.kinematics(i).0, sample)?;
         held.add(rigs, sample, &scene.gravity)?;
         samples += 1;
         progress(samples, total);

@@ -172,18 +172,18 @@ impl Collisions {
         })
     }
 
-    /// Checks one sample; `kinematics[i]` holds arm i's forward kinematics at the
+    /// Checks one sample; `kinematics(i)` holds arm i's forward kinematics at the
     /// sample's q.
-    pub fn add(
+    pub fn add<'d>(
         &mut self,
         rigs: &[Rig],
-        kinematics: &[Data],
+        kinematics: impl Fn(usize) -> &'d Data,
         sample: &Sample,
     ) -> Result<(), CarryError> {
         let t = sample.object.t;
-        for ((a, rig), data) in self.arms.iter_mut().zip(rigs).zip(kinematics) {
+        for (i, (a, rig)) in self.arms.iter_mut().zip(rigs).enumerate() {
             a.collider
-                .world_spheres(data, &mut a.spheres)
+                .world_spheres(kinematics(i), &mut a.spheres)
                 .map_err(|e| evaluation(rig, e))?;
             a.whole = enclosing(&a.spheres);
         }
@@ -194,9 +194,9 @@ impl Collisions {
         self.hits.clear();
         for i in 0..self.arms.len() {
             for j in i + 1..self.arms.len() {
-                self.arm_pair(rigs, kinematics, i, j)?;
+                self.arm_pair(rigs, &kinematics, i, j)?;
             }
-            self.arm_and_object(rigs, kinematics, i)?;
+            self.arm_and_object(rigs, &kinematics, i)?;
         }
         // The order the pairs were once tested in: arm, shape, then the other arm's
         // shapes and last the object.
@@ -231,10 +231,10 @@ impl Collisions {
     }
 
     /// The overlapping shapes of arms i < j.
-    fn arm_pair(
+    fn arm_pair<'d>(
         &mut self,
         rigs: &[Rig],
-        kinematics: &[Data],
+        kinematics: &impl Fn(usize) -> &'d Data,
         i: usize,
         j: usize,
     ) -> Result<(), CarryError> {
@@ -266,11 +266,11 @@ impl Collisions {
                 }
                 let pose_i = ai
                     .collider
-                    .world_pose(&kinematics[i], si)
+                    .world_pose(kinematics(i), si)
                     .map_err(|e| evaluation(&rigs[i], e))?;
                 let pose_j = aj
                     .collider
-                    .world_pose(&kinematics[j], sj)
+                    .world_pose(kinematics(j), sj)
                     .map_err(|e| evaluation(&rigs[j], e))?;
                 let (a, b) = (&ai.collider.shapes[si].shape, &aj.collider.shapes[sj].shape);
                 if shapes_intersect(a, &pose_i, b, &pose_j) {
@@ -282,10 +282,10 @@ impl Collisions {
     }
 
     /// The shapes of arm i, other than those that hold the object, that overlap it.
-    fn arm_and_object(
+    fn arm_and_object<'d>(
         &mut self,
         rigs: &[Rig],
-        kinematics: &[Data],
+        kinematics: &impl Fn(usize) -> &'d Data,
         i: usize,
     ) -> Result<(), CarryError> {
         let (Some(object), a) = (&self.object, &self.arms[i]) else {
@@ -300,7 +300,7 @@ impl Collisions {
             }
             let pose = a
                 .collider
-                .world_pose(&kinematics[i], s)
+                .world_pose(kinematics(i), s)
                 .map_err(|e| evaluation(&rigs[i], e))?;
             if shapes_intersect(
                 &a.collider.shapes[s].shape,

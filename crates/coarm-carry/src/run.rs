@@ -258,6 +258,18 @@ impl<'c> Run<'c> {
         self.sample.object = *state;
         Ok(&self.sample)
     }
+
+    /// The last sample [`Run::next_sample`] or [`Run::step`] evaluated.
+    pub fn last_sample(&self) -> &Sample {
+        &self.sample
+    }
+
+    /// Arm `i`'s kinematics at the last sample's q: its workspace (forward kinematics
+    /// of every frame) and its tool's frame Jacobian, as the step computed them.
+    pub fn kinematics(&self, i: usize) -> (&Data, &Matrix6xX<f64>) {
+        let w = &self.work[i];
+        (&w.data, &w.jac)
+    }
 }
 
 struct Inputs<'a> {
