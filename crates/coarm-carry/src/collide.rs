@@ -14,6 +14,7 @@ use coarm_robot::parry3d_f64::shape::SharedShape;
 use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
 use coarm_scene::Scene;
 use nalgebra::{Isometry3, Vector3};
+use std::path::{Path, PathBuf};
 
 /// Two bodies found overlapping.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +82,44 @@ fn enclosing(spheres: &[Sphere]) -> Option<Sphere> {
     })
 }
 
+/// The colliders read so far in one [`Collisions::new`]: a URDF shared by several arms
+/// (a ring of one robot, Baxter's two arms) is read once. A collider is reused for an arm
+/// whose model has the same frames in the same order, so that every shape's frame is
+/// the same link.
+#[derive(Default)]
+struct ReadColliders {
+    read: Vec<(PathBuf, Vec<String>, Collider)>,
+}
+
+impl ReadColliders {
+    /// The collision geometry of `urdf` placed on `rig`'s model.
+    fn of(
+        &mut self,
+        urdf: &Path,
+        rig: &Rig,
+        packages: &PackagePath,
+    ) -> Result<Collider, CarryError> {
+        let frames = || rig.model.frame_names();
+        let same = |(path, names, _): &&(PathBuf, Vec<String>, Collider)| {
+            path == urdf && names.iter().map(String::as_str).eq(frames())
+        };
+        if let Some((_, _, collider)) = self.read.iter().find(same) {
+            return Ok(collider.clone());
+        }
+        let collider = Collider::from_urdf_file(urdf, &rig.model, packages).map_err(|e| {
+            CarryError::Robot {
+                arm: ArmRef::new(&rig.name, &rig.location),
+                urdf: urdf.display().to_string(),
+                error: Box::new(e),
+            }
+        })?;
+        let names = frames().map(str::to_string).collect();
+        self.read
+            .push((urdf.to_path_buf(), names, collider.clone()));
+        Ok(collider)
+    }
+}
+
 /// Which pair a contact is between: (arm, shape, other arm or [`OBJECT`], its shape).
 type PairKey = (usize, usize, usize, usize);
 
@@ -114,15 +153,10 @@ impl Collisions {
         let mut unchecked = Vec::new();
         let mut arms = Vec::with_capacity(rigs.len());
         let robots = crate::held::robot_of_each_arm(scene);
+        let mut read = ReadColliders::default();
         for ((rig, arm), &robot) in rigs.iter().zip(&scene.arms).zip(&robots) {
             let urdf = &arm.robot.as_ref().expect("a rig has a robot").urdf;
-            let collider = Collider::from_urdf_file(urdf, &rig.model, packages).map_err(|e| {
-                CarryError::Robot {
-                    arm: ArmRef::new(&rig.name, &rig.location),
-                    urdf: urdf.display().to_string(),
-                    error: Box::new(e),
-                }
-            })?;
+            let collider = read.of(urdf, rig, packages)?;
             let holding = rigid_with(&rig.model, rig.tool);
             let holds = collider
                 .shapes

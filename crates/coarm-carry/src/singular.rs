@@ -121,6 +121,47 @@ fn smallest_eigenvalue(g: &Matrix6<f64>, warm: &mut Vector6<f64>) -> f64 {
     lambda
 }
 
+/// A Jacobian whose σ_min is known to be at least `floor`: by Weyl's inequality for
+/// singular values (Golub & Van Loan, Cor. 8.6.2), σ_min(J) ≥ floor − ‖J − J_ref‖₂ ≥
+/// floor − ‖J − J_ref‖_F on the task rows, which rules a sample out with one
+/// difference of matrices and no Gram matrix.
+#[derive(Debug, Clone)]
+struct Reference {
+    jac: Matrix6xX<f64>,
+    floor: f64,
+    /// The start of the reference's own iterations (apart from the watch's, so that
+    /// the values the watch reports are computed exactly as without a reference).
+    warm: Vector6<f64>,
+}
+
+impl Reference {
+    /// A lower bound of σ_min(`jac`) on the rows `mask`, from the reference.
+    fn bound(&self, jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> f64 {
+        if self.jac.ncols() != jac.ncols() {
+            return f64::NEG_INFINITY;
+        }
+        let mut d2 = 0.0;
+        for (a, b) in jac.column_iter().zip(self.jac.column_iter()) {
+            for r in (0..6).filter(|&r| mask[r]) {
+                let d = a[r] - b[r];
+                d2 += d * d;
+            }
+        }
+        // The norm raised by far more than its rounding.
+        self.floor - d2.sqrt() * (1.0 + 1e-12) - 1e-14
+    }
+
+    /// Takes `jac`, with σ_min = `sigma` computed to a few units of rounding.
+    fn set(&mut self, jac: &Matrix6xX<f64>, sigma: f64) {
+        if self.jac.ncols() == jac.ncols() {
+            self.jac.copy_from(jac);
+        } else {
+            self.jac = jac.clone();
+        }
+        self.floor = sigma * (1.0 - 1e-10) - 1e-14;
+    }
+}
+
 /// The running minimum of σ_min(J) of one arm, with its time.
 #[derive(Debug, Clone)]
 pub struct SingularityWatch {
@@ -128,6 +169,8 @@ pub struct SingularityWatch {
     pub min: Peak,
     /// The eigenvector of the last computed λ₁: the next iteration's start.
     warm: Vector6<f64>,
+    /// The last Jacobian whose σ_min was computed, when there is one.
+    reference: Reference,
 }
 
 impl Default for SingularityWatch {
@@ -138,6 +181,11 @@ impl Default for SingularityWatch {
                 t: f64::NAN,
             },
             warm: Vector6::zeros(),
+            reference: Reference {
+                jac: Matrix6xX::zeros(0),
+                floor: f64::NEG_INFINITY,
+                warm: Vector6::zeros(),
+            },
         }
     }
 }
@@ -147,14 +195,26 @@ impl SingularityWatch {
     /// σ_min is below it by more than [`PLATEAU`] (relative), as if σ_min had been computed
     /// at every sample; it is computed only where one Cholesky factorisation cannot
     /// rule that out. Returns whether the minimum moved.
+    ///
+    /// Before that, the last Jacobian whose σ_min was computed bounds this one's from
+    /// below ([`Reference`]); while the bound stays above the minimum (by far more than
+    /// rounding), the sample is ruled out without a Gram matrix. The bound is renewed,
+    /// by its own iteration, when it no longer rules samples out.
     pub fn add(&mut self, jac: &Matrix6xX<f64>, mask: &[bool; 6], t: f64) -> bool {
-        let (g, _) = gram(jac, mask);
         let bar = self.min.value * (1.0 - PLATEAU);
+        if bar.is_finite() && self.reference.bound(jac, mask) > bar * (1.0 + 1e-12) {
+            return false;
+        }
+        let (g, _) = gram(jac, mask);
         // σ ≥ bar for sure when G − bar²·I (raised by the rounding) is positive definite.
         if bar.is_finite() && above(&g, bar * bar + rounding(&g)) {
+            let reference = &mut self.reference;
+            let sigma = smallest_eigenvalue(&g, &mut reference.warm).max(0.0).sqrt();
+            reference.set(jac, sigma);
             return false;
         }
         let sigma = smallest_eigenvalue(&g, &mut self.warm).max(0.0).sqrt();
+        self.reference.set(jac, sigma);
         let lower = !(self.min.value.is_finite()) || sigma < bar;
         if lower {
             self.min = Peak { value: sigma, t };
@@ -213,6 +273,38 @@ mod tests {
                     "case {k}: {s} vs SVD {expected}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn samples_ruled_out_by_the_reference_leave_the_minimum_of_every_sample() {
+        // A smooth path, finely sampled: σ_min falls, rises, falls lower, on masked rows
+        // too; the minimum by SVD at every sample with the plateau rule is the oracle.
+        for mask in [[true; 6], [true, true, true, false, false, true]] {
+            let mut watch = SingularityWatch::default();
+            let mut oracle = Peak {
+                value: f64::INFINITY,
+                t: f64::NAN,
+            };
+            let mut ruled_out = 0;
+            for k in 0..2000 {
+                let t = k as f64 * 1e-3;
+                let s = 0.5 + 0.2 * (4.0 * t).cos() - 0.05 * t;
+                let j = with_singular_values(&[2.0, 1.5, s, 1.0, 0.9 + 0.1 * t, 1.2], t);
+                let sigma = svd_min(&j, &mask);
+                if !oracle.value.is_finite() || sigma < oracle.value * (1.0 - PLATEAU) {
+                    oracle = Peak { value: sigma, t };
+                }
+                let bar = watch.min.value * (1.0 - PLATEAU);
+                ruled_out += usize::from(watch.reference.bound(&j, &mask) > bar * (1.0 + 1e-12));
+                watch.add(&j, &mask, t);
+            }
+            assert!(
+                ruled_out > 500,
+                "the reference rules samples out ({ruled_out})"
+            );
+            assert!((watch.min.value - oracle.value).abs() <= 1e-12, "{mask:?}");
+            assert_eq!(watch.min.t, oracle.t, "{mask:?}");
         }
     }
 

@@ -2,7 +2,8 @@
 //! share its shortcuts: σ_min by a full SVD of the task Jacobian at every sample (and by
 //! the run's own eigensolver), collisions by testing every pair of shapes with parry at
 //! every sample. Same minima at the same times, same contacts, on every shipped scene,
-//! a variant with collisions, and the benchmark's rings of PUMA 560s.
+//! a variant with collisions, the benchmark's rings of PUMA 560s and a tight ring of eight
+//! whose neighbours collide.
 
 #[path = "../benches/ring/mod.rs"]
 mod ring;
@@ -44,6 +45,9 @@ fn scenes() -> Vec<(String, Scene)> {
     for arms in [2, 8] {
         out.push((format!("ring of {arms}"), ring::ring(arms)));
     }
+    // Eight arms close together: neighbours' links overlap, the broad phase keeps near
+    // pairs from sample to sample.
+    out.push(("tight ring of 8".into(), ring::ring_at(8, 0.12)));
     out
 }
 
@@ -183,6 +187,12 @@ fn check_reports_the_minima_and_contacts_of_the_exhaustive_computation() {
             .map(|c| (c.a.clone(), c.b.clone(), c.first, c.samples))
             .collect();
         assert_eq!(got, want, "{name}: contacts");
+        if name.starts_with("tight ring") {
+            assert!(
+                got.iter().any(|c| c.1 != "object"),
+                "{name}: neighbours' links overlap"
+            );
+        }
         contacts_seen += got.len();
     }
     assert!(

@@ -9,15 +9,17 @@ use coarm_scene::Scene;
 use std::fmt::Write;
 use std::path::Path;
 
-/// The scene's text with `arms` PUMA 560s, the URDF taken from the folder `robots`.
-pub fn ring_toml(arms: usize, robots: &Path) -> String {
+/// The scene's text with `arms` PUMA 560s, the URDF taken from the folder `robots`, the
+/// grasps `grasp_radius` from the plate's centre (0.5 m above; each base 0.6 m further
+/// out): at 0.12 m, eight arms' wrists and forearms overlap their neighbours'.
+pub fn ring_toml_at(arms: usize, grasp_radius: f64, robots: &Path) -> String {
     let urdf = robots.join("puma560.urdf");
     let mut text = format!(
         "name = \"ring_of_{arms}_puma560\"\ngravity = [0.0, 0.0, -9.81]\nxi = \"equal\"\n\n\
          [object]\nmass = {mass:.1}\nbox = [1.1, 1.1, 0.05]\n\n",
         mass = arms as f64
     );
-    let (base_radius, grasp_radius) = (1.1, 0.5);
+    let base_radius = grasp_radius + 0.6;
     for k in 0..arms {
         let theta = std::f64::consts::TAU * k as f64 / arms as f64;
         let (c, s) = (theta.cos(), theta.sin());
@@ -53,7 +55,12 @@ fn row(r: &[f64; 3]) -> String {
 
 /// The ring of `arms` PUMA 560s, loaded.
 pub fn ring(arms: usize) -> Scene {
+    ring_at(arms, 0.5)
+}
+
+/// The ring of [`ring_toml_at`], loaded.
+pub fn ring_at(arms: usize, grasp_radius: f64) -> Scene {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let text = ring_toml(arms, &root.join("robots"));
+    let text = ring_toml_at(arms, grasp_radius, &root.join("robots"));
     Scene::from_toml(&text, &root.join("scenes/ring.toml")).expect("a valid ring scene")
 }
