@@ -13,7 +13,7 @@ use crate::{ArmRef, CarryError, Rig, Sample};
 use coarm_robot::parry3d_f64::shape::SharedShape;
 use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
 use coarm_scene::Scene;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 
 /// Two bodies found overlapping.
@@ -48,6 +48,8 @@ struct ObjectBox {
     shape: SharedShape,
     half: Vector3<f64>,
     pose: Isometry3<f64>,
+    /// The pose's rotation as a matrix (turns world vectors into box axes, transposed).
+    axes: Matrix3<f64>,
     sphere: Sphere,
 }
 
@@ -55,7 +57,7 @@ impl ObjectBox {
     /// True when the sphere reaches into the box (distance from its center to the
     /// closest point of the box at most its radius).
     fn reached_by(&self, s: &Sphere) -> bool {
-        let local = self.pose.inverse_transform_point(&s.center.into()).coords;
+        let local = self.axes.tr_mul(&(s.center - self.pose.translation.vector));
         let outside = local.abs() - self.half;
         outside.map(|d| d.max(0.0)).norm_squared() <= s.radius * s.radius
     }
@@ -194,6 +196,7 @@ impl Collisions {
                 shape,
                 half,
                 pose: Isometry3::identity(),
+                axes: Matrix3::identity(),
             }
         });
         Ok(Collisions {
@@ -223,6 +226,7 @@ impl Collisions {
         }
         if let Some(object) = &mut self.object {
             object.pose = sample.object.pose();
+            object.axes = object.pose.rotation.to_rotation_matrix().into_inner();
             object.sphere.center = object.pose.translation.vector;
         }
         self.hits.clear();

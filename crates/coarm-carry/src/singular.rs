@@ -140,11 +140,14 @@ impl Reference {
         if self.jac.ncols() != jac.ncols() {
             return f64::NEG_INFINITY;
         }
+        // Column by column (6 rows each, column-major), the rows off the task weighed 0.
+        let weight = mask.map(|m| if m { 1.0 } else { 0.0 });
         let mut d2 = 0.0;
-        for (a, b) in jac.column_iter().zip(self.jac.column_iter()) {
-            for r in (0..6).filter(|&r| mask[r]) {
+        let columns = jac.as_slice().chunks_exact(6);
+        for (a, b) in columns.zip(self.jac.as_slice().chunks_exact(6)) {
+            for r in 0..6 {
                 let d = a[r] - b[r];
-                d2 += d * d;
+                d2 += weight[r] * d * d;
             }
         }
         // The norm raised by far more than its rounding.
