@@ -10,6 +10,10 @@
 //! * for a unit vector v with Rayleigh quotient ρ = vᵀGv, λ₁ ≤ ρ, and some eigenvalue lies
 //!   within ‖Gv − ρv‖ of ρ; a Cholesky factor of G − (ρ − ‖Gv − ρv‖ − η)I proves that it
 //!   is λ₁ (to η, a few units of rounding of trace G).
+//!
+//! Before either, σ_min(J) ≥ σ_min(J_ref) − ‖J − J_ref‖_F (Weyl, *ibid.* Cor. 8.6.2)
+//! from the last Jacobian whose σ_min was computed rules most samples out with one
+//! difference of matrices.
 
 use crate::check::Peak;
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
@@ -200,9 +204,10 @@ impl SingularityWatch {
     /// rule that out. Returns whether the minimum moved.
     ///
     /// Before that, the last Jacobian whose σ_min was computed bounds this one's from
-    /// below ([`Reference`]); while the bound stays above the minimum (by far more than
-    /// rounding), the sample is ruled out without a Gram matrix. The bound is renewed,
-    /// by its own iteration, when it no longer rules samples out.
+    /// below (Weyl's inequality, Golub & Van Loan, Cor. 8.6.2); while the bound stays
+    /// above the minimum (by far more than rounding), the sample is ruled out without a
+    /// Gram matrix. The bound is renewed, by its own iteration, when it no longer rules
+    /// samples out.
     pub fn add(&mut self, jac: &Matrix6xX<f64>, mask: &[bool; 6], t: f64) -> bool {
         let bar = self.min.value * (1.0 - PLATEAU);
         if bar.is_finite() && self.reference.bound(jac, mask) > bar * (1.0 + 1e-12) {
