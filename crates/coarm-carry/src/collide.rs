@@ -39,8 +39,67 @@ struct ArmShapes {
     robot: usize,
     /// World bounding sphere of each shape at this sample.
     spheres: Vec<Sphere>,
-    /// A sphere holding all of them.
+    /// A sphere holding all of them (computed when a pair of this arm is tested).
     whole: Option<Sphere>,
+    /// `whole` is this sample's.
+    whole_fresh: bool,
+    /// The centers of `spheres` at the last sample.
+    last: Vec<Vector3<f64>>,
+    /// How far any point of any shape can have moved since the first sample: the sum
+    /// over samples of the longest step of a sphere's center.
+    travel: f64,
+}
+
+/// A lower bound on the gap between two bodies' bounding spheres at some sample, and
+/// each body's travel then: while the gap exceeds what both have travelled since, no
+/// sphere of one reaches a sphere of the other and the pair needs no test.
+#[derive(Clone, Copy)]
+struct Clearance {
+    gap: f64,
+    travel: (f64, f64),
+}
+
+impl Clearance {
+    /// Not known: the pair is tested.
+    const UNKNOWN: Clearance = Clearance {
+        gap: f64::NEG_INFINITY,
+        travel: (0.0, 0.0),
+    };
+
+    /// True when the pair is still apart, the bodies having travelled `a` and `b`.
+    fn holds(&self, a: f64, b: f64) -> bool {
+        self.gap - (a - self.travel.0) - (b - self.travel.1) > CLEARANCE_MARGIN
+    }
+}
+
+/// Distances below this (m) are not trusted to rule a pair out: far above the rounding
+/// of the gaps and travels, far below any shape's size.
+const CLEARANCE_MARGIN: f64 = 1e-9;
+
+impl ArmShapes {
+    /// This sample's enclosing sphere, when not computed yet.
+    fn enclose(&mut self) {
+        if !self.whole_fresh {
+            self.whole = enclosing(&self.spheres);
+            self.whole_fresh = true;
+        }
+    }
+
+    /// Adds the longest step of a sphere's center since the last sample to the travel.
+    fn advance(&mut self) {
+        if self.last.len() == self.spheres.len() {
+            let step = self
+                .spheres
+                .iter()
+                .zip(&self.last)
+                .map(|(s, c)| (s.center - c).norm_squared())
+                .fold(0.0, f64::max)
+                .sqrt();
+            self.travel += step * (1.0 + 1e-12);
+        }
+        self.last.clear();
+        self.last.extend(self.spheres.iter().map(|s| s.center));
+    }
 }
 
 /// The object's box in world: its pose and half extents, and a sphere holding it.
@@ -51,15 +110,35 @@ struct ObjectBox {
     /// The pose's rotation as a matrix (turns world vectors into box axes, transposed).
     axes: Matrix3<f64>,
     sphere: Sphere,
+    /// How far any point of the box can have moved since the first sample: per sample,
+    /// |Δp| + ‖ΔR‖_F ρ (ρ the bounding sphere's radius; ‖·‖₂ ≤ ‖·‖_F).
+    travel: f64,
 }
 
 impl ObjectBox {
     /// True when the sphere reaches into the box (distance from its center to the
     /// closest point of the box at most its radius).
     fn reached_by(&self, s: &Sphere) -> bool {
-        let local = self.axes.tr_mul(&(s.center - self.pose.translation.vector));
-        let outside = local.abs() - self.half;
-        outside.map(|d| d.max(0.0)).norm_squared() <= s.radius * s.radius
+        self.outside(&s.center).norm_squared() <= s.radius * s.radius
+    }
+
+    /// How far a point is outside the box along each of its axes (0 inside).
+    fn outside(&self, point: &Vector3<f64>) -> Vector3<f64> {
+        let local = self.axes.tr_mul(&(point - self.pose.translation.vector));
+        (local.abs() - self.half).map(|d| d.max(0.0))
+    }
+
+    /// Moves the box to `pose`, adding the step to its travel.
+    fn move_to(&mut self, pose: Isometry3<f64>, first: bool) {
+        let axes = pose.rotation.to_rotation_matrix().into_inner();
+        if !first {
+            let shift = (pose.translation.vector - self.pose.translation.vector).norm();
+            let turn = (axes - self.axes).norm();
+            self.travel += (shift + turn * self.sphere.radius) * (1.0 + 1e-12);
+        }
+        self.pose = pose;
+        self.axes = axes;
+        self.sphere.center = pose.translation.vector;
     }
 }
 
@@ -135,6 +214,12 @@ const OBJECT: usize = usize::MAX;
 /// enclosing sphere, then their own spheres; a shape and the object when its sphere
 /// reaches into the object's box. Only those pairs go to parry's exact test, so the
 /// cost grows with the arms' neighbours, not with every pair of arms.
+///
+/// A pair tested keeps a lower bound on the gap between its spheres;
+/// while that gap exceeds how far both bodies can have moved since (each sample, the
+/// longest step of a sphere's center, and for the box |Δp| + ‖ΔR‖ ρ), no sphere of one
+/// can reach the other and the pair is not tested again: most samples cost each pair one
+/// comparison.
 pub struct Collisions {
     arms: Vec<ArmShapes>,
     object: Option<ObjectBox>,
@@ -143,6 +228,12 @@ pub struct Collisions {
     hits: Vec<PairKey>,
     /// Per arm pair, the shapes of each near the other (reused).
     near: (Vec<usize>, Vec<usize>),
+    /// Arms i < j's clearance at index i·n + j.
+    pairs: Vec<Clearance>,
+    /// Each arm's clearance from the object.
+    with_object: Vec<Clearance>,
+    /// No sample seen yet.
+    first: bool,
     /// Geometry that is not checked (missing or unreadable meshes), as
     /// `arm link: file (why)`.
     pub unchecked: Vec<String>,
@@ -186,6 +277,9 @@ impl Collisions {
                 moves,
                 robot,
                 whole: None,
+                whole_fresh: false,
+                last: Vec::new(),
+                travel: 0.0,
             });
         }
         let object = scene.object_box.map(|b| {
@@ -197,9 +291,14 @@ impl Collisions {
                 half,
                 pose: Isometry3::identity(),
                 axes: Matrix3::identity(),
+                travel: 0.0,
             }
         });
+        let n = arms.len();
         Ok(Collisions {
+            pairs: vec![Clearance::UNKNOWN; n * n],
+            with_object: vec![Clearance::UNKNOWN; n],
+            first: true,
             arms,
             object,
             found: Vec::new(),
@@ -222,19 +321,41 @@ impl Collisions {
             a.collider
                 .world_spheres(kinematics(i), &mut a.spheres)
                 .map_err(|e| evaluation(rig, e))?;
-            a.whole = enclosing(&a.spheres);
+            a.whole_fresh = false;
+            a.advance();
         }
         if let Some(object) = &mut self.object {
-            object.pose = sample.object.pose();
-            object.axes = object.pose.rotation.to_rotation_matrix().into_inner();
-            object.sphere.center = object.pose.translation.vector;
+            object.move_to(sample.object.pose(), self.first);
         }
+        self.first = false;
         self.hits.clear();
-        for i in 0..self.arms.len() {
-            for j in i + 1..self.arms.len() {
-                self.arm_pair(rigs, &kinematics, i, j)?;
+        let n = self.arms.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let (ti, tj) = (self.arms[i].travel, self.arms[j].travel);
+                if !self.pairs[i * n + j].holds(ti, tj) {
+                    self.arms[i].enclose();
+                    self.arms[j].enclose();
+                    self.arm_pair(rigs, &kinematics, i, j)?;
+                    let gap = self.pair_gap(i, j);
+                    self.pairs[i * n + j] = Clearance {
+                        gap,
+                        travel: (ti, tj),
+                    };
+                }
             }
-            self.arm_and_object(rigs, &kinematics, i)?;
+            if let Some(object) = &self.object {
+                let (ti, to) = (self.arms[i].travel, object.travel);
+                if !self.with_object[i].holds(ti, to) {
+                    self.arms[i].enclose();
+                    self.arm_and_object(rigs, &kinematics, i)?;
+                    let gap = self.object_gap(i);
+                    self.with_object[i] = Clearance {
+                        gap,
+                        travel: (ti, to),
+                    };
+                }
+            }
         }
         // The order the pairs were once tested in: arm, shape, then the other arm's
         // shapes and last the object.
@@ -266,6 +387,60 @@ impl Collisions {
             }
         }
         Ok(())
+    }
+
+    /// A lower bound on the gap between any sphere of arm i and any of arm j that
+    /// [`Collisions::arm_pair`] tests (≤ 0 when two of them overlap): a sphere clear of
+    /// the other arm's enclosing sphere by g is clear of all its spheres by g.
+    fn pair_gap(&self, i: usize, j: usize) -> f64 {
+        let (ai, aj) = (&self.arms[i], &self.arms[j]);
+        let (Some(wi), Some(wj)) = (ai.whole, aj.whole) else {
+            return f64::INFINITY;
+        };
+        let whole = (wi.center - wj.center).norm() - wi.radius - wj.radius;
+        if whole > 0.0 {
+            return whole;
+        }
+        let one_robot = ai.robot == aj.robot;
+        let tested = |a: &ArmShapes, s: usize| !one_robot || a.moves[s];
+        let mut gap = f64::INFINITY;
+        for (si, a) in ai.spheres.iter().enumerate() {
+            if !tested(ai, si) {
+                continue;
+            }
+            let clear = (a.center - wj.center).norm() - a.radius - wj.radius;
+            if clear > 0.0 {
+                gap = gap.min(clear);
+                continue;
+            }
+            for (sj, b) in aj.spheres.iter().enumerate() {
+                if tested(aj, sj) {
+                    gap = gap.min((a.center - b.center).norm() - a.radius - b.radius);
+                }
+            }
+        }
+        gap
+    }
+
+    /// A lower bound on the gap between the object's box and any sphere of arm i that
+    /// [`Collisions::arm_and_object`] tests (≤ 0 when one reaches into it).
+    fn object_gap(&self, i: usize) -> f64 {
+        let (Some(object), a) = (&self.object, &self.arms[i]) else {
+            return f64::INFINITY;
+        };
+        let Some(w) = a.whole else {
+            return f64::INFINITY;
+        };
+        let whole = (w.center - object.sphere.center).norm() - w.radius - object.sphere.radius;
+        if whole > 0.0 {
+            return whole;
+        }
+        a.spheres
+            .iter()
+            .zip(&a.holds)
+            .filter(|(_, holds)| !**holds)
+            .map(|(s, _)| object.outside(&s.center).norm() - s.radius)
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The overlapping shapes of arms i < j.
