@@ -145,13 +145,17 @@ impl Collider {
     pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
         out.clear();
         for s in &self.shapes {
-            let at = data.frames.get(s.frame.0).ok_or(RobotError::UnknownFrame {
-                id: s.frame.0,
-                count: data.frames.len(),
-            })?;
-            let (r, p) = data.kin.place(at);
+            let at = data
+                .frames
+                .get(s.frame.0)
+                .ok_or_else(|| RobotError::UnknownFrame {
+                    id: s.frame.0,
+                    count: data.frames.len(),
+                })?;
+            // Only the centre moves: the body's pose applied to the centre in the body.
+            let in_body = at.pos + at.rot * s.bound.center;
             out.push(Sphere {
-                center: p + r * s.bound.center,
+                center: data.kin.point(at.body, &in_body),
                 radius: s.bound.radius,
             });
         }
