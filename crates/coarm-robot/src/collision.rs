@@ -145,13 +145,12 @@ impl Collider {
     pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
         out.clear();
         for s in &self.shapes {
-            let at = data
-                .frames
-                .get(s.frame.0)
-                .ok_or_else(|| RobotError::UnknownFrame {
+            let Some(at) = data.frames.get(s.frame.0) else {
+                return Err(RobotError::UnknownFrame {
                     id: s.frame.0,
                     count: data.frames.len(),
-                })?;
+                });
+            };
             // Only the centre moves: the body's pose applied to the centre in the body.
             let in_body = at.pos + at.rot * s.bound.center;
             out.push(Sphere {
