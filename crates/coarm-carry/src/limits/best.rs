@@ -14,7 +14,7 @@
 //! T(ξ) is continuous but need not be convex: the search finds a local minimum near its
 //! seeds, never worse than the best of them. It compares shares on every
 //! [`SEARCH_STRIDE`]-th grid point with viscous friction left out (a pass instead of
-//! three, on an eighth of the points); the shares it settles on are then timed on the
+//! three, on a sixteenth of the points); the shares it settles on are then timed on the
 //! full grid with every drive term, and compared with the scene's shares' timing.
 
 use super::Sampled;
