@@ -83,6 +83,8 @@ struct Work {
     /// q̈ of the sample before the previous one, and the step between them: q⃛ ≈ Δq̈/Δt.
     qdd_before: DVector<f64>,
     dt_before: f64,
+    /// The seed was given for the next step ([`Run::start_next_from`]): no prediction.
+    seed_given: bool,
 }
 
 /// A streaming evaluation of a carry: memory stays constant along the trajectory.
@@ -139,6 +141,7 @@ impl<'c> Run<'c> {
                 t_prev: f64::NAN,
                 qdd_before: DVector::zeros(r.dof()),
                 dt_before: f64::NAN,
+                seed_given: false,
             })
             .collect();
         Ok(Run {
@@ -259,6 +262,17 @@ impl<'c> Run<'c> {
         Ok(&self.sample)
     }
 
+    /// Makes the next step's IK start from `q` (one per arm) instead of the prediction
+    /// from the last sample: for a run along poses whose joint positions another run has
+    /// found (the held-still pass of the limits follows the moving one), so that IK
+    /// starts where it already solves.
+    pub fn start_next_from<'q>(&mut self, q: impl IntoIterator<Item = &'q DVector<f64>>) {
+        for (w, q) in self.work.iter_mut().zip(q) {
+            w.q_guess.copy_from(q);
+            w.seed_given = true;
+        }
+    }
+
     /// The last sample [`Run::next_sample`] or [`Run::step`] evaluated.
     pub fn last_sample(&self) -> &Sample {
         &self.sample
@@ -301,9 +315,10 @@ fn grasp_in_object(grasp: &Grasp) -> Isometry3<f64> {
 /// One arm at one sample: IK, joint rates and accelerations, torques.
 fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Result<(), CarryError> {
     let s = x.state;
-    if !x.first {
+    if !x.first && !w.seed_given {
         w.advance_seed(s.t, out);
     }
+    w.seed_given = false;
     w.t_prev = s.t;
     reach_grasp(rig, w, out, &(s.pose() * x.grasp), s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;

@@ -167,6 +167,8 @@ impl Sampled {
                     series.rate.push(checked(&series.velocity, k, arm.qd[k]));
                 }
             }
+            // The same pose at rest: IK starts from the moving run's solution.
+            still.start_next_from(sample.arms.iter().map(|a| &a.q));
             let held = still.step(&rest)?;
             for (series, arm) in arms.iter_mut().zip(&held.arms) {
                 for k in 0..series.joints.len() {
