@@ -64,11 +64,14 @@ pub fn seeds(
 /// The total duration with shares `xi` on the search grid, viscous friction left out
 /// (∞: no admissible timing).
 fn duration(s: &Sampled, coarse: &[Option<LegPath>], xi: &[f64], scale: f64) -> f64 {
-    let legs: Vec<Option<LegPath>> = coarse
-        .iter()
+    rigid_duration(s, &reshared(coarse, xi), scale).unwrap_or(f64::INFINITY)
+}
+
+/// Every leg of a path (`None` for a hold) with shares `xi`.
+pub fn reshared(legs: &[Option<LegPath>], xi: &[f64]) -> Vec<Option<LegPath>> {
+    legs.iter()
         .map(|l| l.as_ref().map(|l| l.reshared(xi)))
-        .collect();
-    rigid_duration(s, &legs, scale).unwrap_or(f64::INFINITY)
+        .collect()
 }
 
 /// The best constant shares for the time-optimal timing of `legs` (sampled with any
@@ -121,11 +124,7 @@ pub fn best_time_optimal(
     if !best.is_finite() {
         return None;
     }
-    let reshared: Vec<Option<LegPath>> = legs
-        .iter()
-        .map(|l| l.as_ref().map(|l| l.reshared(&xi)))
-        .collect();
-    let mut timing = time_optimal(s, &reshared, scale);
+    let mut timing = time_optimal(s, &reshared(legs, &xi), scale);
     // The search compares on a coarser grid without viscous friction: on the full one
     // the legs' own shares may still be faster.
     if let (Some(known), Some(own)) = (known, legs.iter().flatten().next().map(|l| &l.xi))

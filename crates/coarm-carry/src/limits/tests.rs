@@ -219,10 +219,7 @@ fn the_best_shares_search_finds_the_minimum_of_a_brute_force_scan() {
         let scan = (0..=50)
             .map(|k| {
                 let x = k as f64 / 50.0;
-                let legs: Vec<_> = legs
-                    .iter()
-                    .map(|l| l.as_ref().map(|l| l.reshared(&[x, 1.0 - x])))
-                    .collect();
+                let legs = best::reshared(&legs, &[x, 1.0 - x]);
                 topp::time_optimal(&sampled, &legs, 1.0).map_or(f64::INFINITY, |t| t.duration)
             })
             .fold(f64::INFINITY, f64::min);
