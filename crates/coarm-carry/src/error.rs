@@ -110,6 +110,13 @@ pub enum CarryError {
         /// The step asked for (s).
         dt: f64,
     },
+    /// [`crate::Run::restep`] asked for a pose other than the last step's (a bug in the
+    /// caller).
+    #[error("t = {t} s: a re-evaluation at the last step's pose was asked for another pose")]
+    NotAtLastPose {
+        /// Time of the state asked for (s).
+        t: f64,
+    },
     /// A robot evaluation failed (a bug or inconsistent dimensions).
     #[error("arm \"{arm}\": {error}")]
     Evaluation {

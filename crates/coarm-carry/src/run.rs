@@ -99,6 +99,9 @@ pub struct Run<'c> {
     unit: Vec<Wrench>,
     work: Vec<Work>,
     sample: Sample,
+    /// The sample of [`Run::restep`], apart from `sample` (the last step's, from which
+    /// the next step's IK seed is predicted).
+    again: Option<Sample>,
     first: bool,
     singularity: bool,
     states: Box<dyn Iterator<Item = ObjectState> + 'c>,
@@ -152,6 +155,7 @@ impl<'c> Run<'c> {
             xi: xi.to_vec(),
             unit: vec![Wrench::default(); m],
             work,
+            again: None,
             sample: Sample {
                 object: scene
                     .trajectory
@@ -212,34 +216,7 @@ impl<'c> Run<'c> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn step(&mut self, state: &ObjectState) -> Result<&Sample, CarryError> {
-        let scene = self.scene;
-        let motion = state.motion();
-        allocate_into(
-            &scene.object,
-            &self.grasps,
-            &self.xi,
-            &motion,
-            &scene.gravity,
-            &mut self.sample.allocation,
-        )?;
-        // Arm i's wrench is ξ_i times its full-load wrench (Eq. (3) is linear in ξ_i);
-        // an arm with ξ_i = 0 gets its own single-stick allocation with ξ = 1.
-        for (i, (unit, arm)) in self
-            .unit
-            .iter_mut()
-            .zip(&self.sample.allocation)
-            .enumerate()
-        {
-            if self.xi[i] > 0.0 {
-                let w = &arm.world.total;
-                *unit = Wrench::new(w.force / self.xi[i], w.moment / self.xi[i]);
-            } else {
-                let mut one = [ArmWrench::default()];
-                let (grasp, g) = (&self.grasps[i..=i], &scene.gravity);
-                allocate_into(&scene.object, grasp, &[1.0], &motion, g, &mut one)?;
-                *unit = one[0].world.total;
-            }
-        }
+        self.allocate(state, false)?;
         for (i, rig) in self.rigs.iter().enumerate() {
             let out = &mut self.sample.arms[i];
             evaluate_arm(
@@ -251,7 +228,7 @@ impl<'c> Run<'c> {
                     grasp: &self.grasp_local[i],
                     xi: self.xi[i],
                     unit: &self.unit[i],
-                    gravity: &scene.gravity,
+                    gravity: &self.scene.gravity,
                     first: self.first,
                     singularity: self.singularity,
                 },
@@ -260,6 +237,84 @@ impl<'c> Run<'c> {
         self.first = false;
         self.sample.object = *state;
         Ok(&self.sample)
+    }
+
+    /// Evaluates every arm at `state`, an object at the last step's pose (the same
+    /// position and orientation) with other velocities and accelerations: that step's
+    /// joint positions, forward kinematics and Jacobians are kept (no IK), q̇, q̈, the
+    /// torques and the wrenches are those of `state`. For what is evaluated several times
+    /// at one pose (the load held still at a sampled pose, a path's coefficients). The
+    /// last step's sample ([`Run::last_sample`]) and the next step's IK seed are left as
+    /// they are.
+    ///
+    /// Errors: [`CarryError::NotAtLastPose`] before the first step or at another pose;
+    /// those of [`Run::step`] for the motion.
+    pub fn restep(&mut self, state: &ObjectState) -> Result<&Sample, CarryError> {
+        let last = &self.sample.object;
+        if self.first || state.position != last.position || state.orientation != last.orientation {
+            return Err(CarryError::NotAtLastPose { t: state.t });
+        }
+        self.allocate(state, true)?;
+        let (sample, again) = (&self.sample, self.again.as_mut().expect("allocated"));
+        for (i, rig) in self.rigs.iter().enumerate() {
+            let (out, at) = (&mut again.arms[i], &sample.arms[i]);
+            out.q.copy_from(&at.q);
+            (out.tool_pose, out.grasp_pose) = (at.tool_pose, at.grasp_pose);
+            out.ik_iterations = at.ik_iterations;
+            out.ik_failure.clone_from(&at.ik_failure);
+            let w = &mut self.work[i];
+            follow_grasp(rig, w, out, state)?;
+            load_arm(
+                rig,
+                w,
+                out,
+                &Inputs {
+                    state,
+                    grasp: &self.grasp_local[i],
+                    xi: self.xi[i],
+                    unit: &self.unit[i],
+                    gravity: &self.scene.gravity,
+                    first: false,
+                    singularity: self.singularity,
+                },
+            )?;
+        }
+        again.object = *state;
+        Ok(again)
+    }
+
+    /// The allocation of Eqs. (4)–(6) at `state` into the last step's sample (`again`:
+    /// into [`Run::restep`]'s), and every arm's full-load wrench.
+    fn allocate(&mut self, state: &ObjectState, again: bool) -> Result<(), CarryError> {
+        let scene = self.scene;
+        let motion = state.motion();
+        let sample = if again {
+            self.again.get_or_insert_with(|| self.sample.clone())
+        } else {
+            &mut self.sample
+        };
+        allocate_into(
+            &scene.object,
+            &self.grasps,
+            &self.xi,
+            &motion,
+            &scene.gravity,
+            &mut sample.allocation,
+        )?;
+        // Arm i's wrench is ξ_i times its full-load wrench (Eq. (3) is linear in ξ_i);
+        // an arm with ξ_i = 0 gets its own single-stick allocation with ξ = 1.
+        for (i, (unit, arm)) in self.unit.iter_mut().zip(&sample.allocation).enumerate() {
+            if self.xi[i] > 0.0 {
+                let w = &arm.world.total;
+                *unit = Wrench::new(w.force / self.xi[i], w.moment / self.xi[i]);
+            } else {
+                let mut one = [ArmWrench::default()];
+                let (grasp, g) = (&self.grasps[i..=i], &scene.gravity);
+                allocate_into(&scene.object, grasp, &[1.0], &motion, g, &mut one)?;
+                *unit = one[0].world.total;
+            }
+        }
+        Ok(())
     }
 
     /// Makes the next step's IK start from `q` (one per arm) instead of the prediction

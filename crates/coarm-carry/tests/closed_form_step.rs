@@ -75,34 +75,3 @@ fn closed_form_and_numerical_ik_give_the_same_carry() {
     // The paper's three arms all have one: wang1997_board, the heavy box, the tilt-and-turn.
     assert!(compared >= 3, "{compared} scenes compared");
 }
-
-/// A run told to start from another run's joint positions (`Run::start_next_from`), at
-/// the same poses held still, keeps them: its IK finds them already solving (no
-/// iteration), and its q equals theirs exactly; at rest q̇ and q̈ vanish.
-#[test]
-fn a_run_started_from_another_runs_positions_keeps_them() {
-    for scene in &shipped() {
-        let rigs = coarm_carry::rigs(scene).unwrap();
-        let m = rigs.len();
-        let xi = scene.fixed_xi().unwrap_or_else(|| vec![1.0 / m as f64; m]);
-        let mut moving = Run::new(scene, &rigs, &xi, scene.dt).unwrap();
-        let mut still = Run::new(scene, &rigs, &xi, scene.dt).unwrap();
-        let mut samples = 0;
-        while let Some(sample) = moving.next_sample().unwrap() {
-            let mut rest = sample.object;
-            rest.velocity *= 0.0;
-            rest.angular_velocity *= 0.0;
-            rest.linear_acceleration *= 0.0;
-            rest.angular_acceleration *= 0.0;
-            still.start_next_from(sample.arms.iter().map(|a| &a.q));
-            let held = still.step(&rest).unwrap();
-            for (a, b) in sample.arms.iter().zip(&held.arms) {
-                assert_eq!(a.q, b.q, "{} at t = {}", scene.name, rest.t);
-                assert_eq!(b.ik_iterations, 0);
-                assert!(b.qd.amax() < 1e-12 && b.qdd.amax() < 1e-9, "{}", scene.name);
-            }
-            samples += 1;
-        }
-        assert!(samples > 1, "{}", scene.name);
-    }
-}

@@ -35,7 +35,7 @@ use coarm_robot::sliding_direction;
 use coarm_scene::{ObjectState, Scene};
 use nalgebra::Vector3;
 
-/// Relative tolerance of the bisection for the fastest scaling with the best shares.
+/// Relative tolerance of the search for the fastest scaling with the best shares.
 pub const BEST_SCALING_TOLERANCE: f64 = 1e-10;
 
 /// One arm's torques and rates along the trajectory, `samples × joints` each, sample by
@@ -143,9 +143,8 @@ impl Sampled {
             })
             .collect();
         let mut times = Vec::new();
-        let mut moving = Run::new(scene, rigs, xi, dt)?;
-        let mut still = Run::new(scene, rigs, xi, dt)?;
-        while let Some(sample) = moving.next_sample()? {
+        let mut run = Run::new(scene, rigs, xi, dt)?;
+        while let Some(sample) = run.next_sample()? {
             times.push(sample.object.t);
             let rest = at_rest(&sample.object);
             for ((series, arm), rig) in arms.iter_mut().zip(&sample.arms).zip(rigs) {
@@ -167,9 +166,8 @@ impl Sampled {
                     series.rate.push(checked(&series.velocity, k, arm.qd[k]));
                 }
             }
-            // The same pose at rest: IK starts from the moving run's solution.
-            still.start_next_from(sample.arms.iter().map(|a| &a.q));
-            let held = still.step(&rest)?;
+            // The same pose at rest: the joint positions and Jacobians are kept.
+            let held = run.restep(&rest)?;
             for (series, arm) in arms.iter_mut().zip(&held.arms) {
                 for k in 0..series.joints.len() {
                     let on = series.effort[k] > 0.0;

@@ -12,8 +12,9 @@
 //!
 //! `τ_rigid = a_r(s)·s̈ + b_r(s)·ṡ² + c_r(s)`,
 //!
-//! and three pipeline steps at the pose of s give the coefficients: (0, 0) → c_r,
-//! (ṡ, s̈) = (0, 1) → a_r + c_r, (1, 0) → b_r + c_r. The drives add
+//! and three pipeline evaluations at the pose of s give the coefficients: (ṡ, s̈) = (1, 0)
+//! → b_r + c_r (a [`Run::step`]: IK there), then at the same joint positions
+//! ([`Run::restep`]) (0, 0) → c_r and (0, 1) → a_r + c_r. The drives add
 //! armature·(q′s̈ + q″ṡ²) (into a and b), friction·s(q′, q″) (the sliding direction for
 //! ṡ > 0, into c; at a point where the path is at rest it is that of q′s̈, which braking
 //! reverses, so there [`super::topp`] takes friction either way) and damping·q′·ṡ, kept apart as `viscous` (`τ = … + viscous·ṡ`: not of
@@ -207,9 +208,8 @@ pub fn sample_leg(
         {
             return Err(PathIssue::Stops { s });
         }
-        let c = rigid(run.step(&leg.state(s, 0.0, 0.0))?, xi);
-        let a = rigid(run.step(&leg.state(s, 0.0, 1.0))?, xi);
-        // Last: the IK seed of the next point is then q + q′Δs + ½q″Δs².
+        // The IK seed of the next point is then q + q′Δs + ½q″Δs² (and the third-order
+        // term); the two states at rest on the path re-use this step's pose.
         let sample = run.step(&moving)?;
         if let Some(arm) = sample
             .arms
@@ -229,6 +229,8 @@ pub fn sample_leg(
             .map(|a| a.q.as_slice().to_vec())
             .collect();
         let b = rigid(sample, xi);
+        let c = rigid(run.restep(&leg.state(s, 0.0, 0.0))?, xi);
+        let a = rigid(run.restep(&leg.state(s, 0.0, 1.0))?, xi);
         for (i, rig) in rigs.iter().enumerate() {
             let out = &mut arms[i];
             for (j, drive) in rig.model.drives().iter().enumerate() {

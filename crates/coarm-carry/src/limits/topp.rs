@@ -138,62 +138,76 @@ fn tangent_point(x: &[f64], k: usize) -> f64 {
     x[lo..=hi].iter().copied().fold(0.0, f64::max).max(1e-12)
 }
 
-/// `D·√x` bounded above by a line in x: the tangent at x₀ where D > 0, 0 otherwise.
-fn viscous_above(d: f64, x0: Option<f64>) -> (f64, f64) {
-    match x0 {
-        Some(x0) if d > 0.0 => (d / (2.0 * x0.sqrt()), d * x0.sqrt() / 2.0),
+/// `D·√x` bounded above by a line in x: the tangent at x₀ (given as √x₀) where D > 0,
+/// 0 otherwise.
+fn viscous_above(d: f64, root_x0: Option<f64>) -> (f64, f64) {
+    match root_x0 {
+        Some(r) if d > 0.0 => (d / (2.0 * r), d * r / 2.0),
         _ => (0.0, 0.0),
     }
 }
 
-/// The leg's constraints with every limit × `scale`; viscous friction tangent at `x0`
-/// (`None`: left out).
+/// The leg's bound on ṡ² at every point from the rate limits × `scale`.
+fn rate_limits(s: &Sampled, leg: &LegPath, scale: f64) -> Vec<f64> {
+    let rates = rate_joints(s);
+    (0..leg.s.len())
+        .map(|k| rate_limit(s, leg, &rates, k, scale).0)
+        .collect()
+}
+
+/// The leg's constraints with every limit × `scale` and the bounds `x_max` on ṡ² (from
+/// [`rate_limits`]); viscous friction tangent at `x0` (`None`: left out).
 fn constraints(
     s: &Sampled,
     leg: &LegPath,
     scale: f64,
+    x_max: &[f64],
     x0: Option<&[f64]>,
 ) -> Result<PathConstraints, ToppError> {
-    let (torques, rates) = (torque_joints(s), rate_joints(s));
+    let per_point = torque_joints(s).len();
     let points = leg.s.len();
-    let mut rows = Vec::with_capacity(points * 2 * torques.len());
-    let mut x_max = Vec::with_capacity(points);
+    let mut rows = Vec::with_capacity(points * 2 * per_point);
     let (v0, v1) = leg.end_speeds;
     for k in 0..points {
-        let x0k = x0.map(|x| tangent_point(x, k));
+        let root = x0.map(|x| tangent_point(x, k).sqrt());
         let at_rest = (k == 0 && v0 == 0.0) || (k + 1 == points && v1 == 0.0);
-        for r in &torques {
-            let n = s.arms[r.arm].joints.len();
-            let (p, i) = (&leg.arms[r.arm], k * n + r.joint);
-            let limit = s.arms[r.arm].effort[r.joint] * scale;
-            let (bu, cu) = viscous_above(p.viscous[i], x0k);
-            // −D·√x ≤ line  ⇔  D·√x ≥ −line: the lower row's bound on the viscous term.
-            let (bl, cl) = viscous_above(-p.viscous[i], x0k);
-            // At rest Coulomb friction opposes q̈, whichever way: its worst case per side.
-            let (up, down) = if at_rest {
-                let rigid = p.c[i] - p.coulomb[i];
-                (rigid + p.friction[i], rigid - p.friction[i])
-            } else {
-                (p.c[i], p.c[i])
-            };
-            rows.push(Row {
-                a: p.a[i],
-                b: p.b[i] + bu,
-                c: up + cu,
-                lo: f64::NEG_INFINITY,
-                hi: limit,
-            });
-            rows.push(Row {
-                a: p.a[i],
-                b: p.b[i] - bl,
-                c: down - cl,
-                lo: -limit,
-                hi: f64::INFINITY,
-            });
+        // Arm by arm, joint by joint: the order of `torque_joints`.
+        for (arm, p) in s.arms.iter().zip(&leg.arms) {
+            let n = arm.joints.len();
+            let at = k * n..(k + 1) * n;
+            let (a, b, c) = (&p.a[at.clone()], &p.b[at.clone()], &p.c[at.clone()]);
+            let (viscous, coulomb) = (&p.viscous[at.clone()], &p.coulomb[at.clone()]);
+            let friction = &p.friction[at];
+            for j in (0..n).filter(|&j| arm.effort[j] > 0.0) {
+                let limit = arm.effort[j] * scale;
+                let (bu, cu) = viscous_above(viscous[j], root);
+                // −D·√x ≤ line  ⇔  D·√x ≥ −line: the lower row's bound on the viscous term.
+                let (bl, cl) = viscous_above(-viscous[j], root);
+                // At rest Coulomb friction opposes q̈, whichever way: its worst case per side.
+                let (up, down) = if at_rest {
+                    let rigid = c[j] - coulomb[j];
+                    (rigid + friction[j], rigid - friction[j])
+                } else {
+                    (c[j], c[j])
+                };
+                rows.push(Row {
+                    a: a[j],
+                    b: b[j] + bu,
+                    c: up + cu,
+                    lo: f64::NEG_INFINITY,
+                    hi: limit,
+                });
+                rows.push(Row {
+                    a: a[j],
+                    b: b[j] - bl,
+                    c: down - cl,
+                    lo: -limit,
+                    hi: f64::INFINITY,
+                });
+            }
         }
-        x_max.push(rate_limit(s, leg, &rates, k, scale).0);
     }
-    PathConstraints::new(leg.s.clone(), 2 * torques.len(), rows, x_max)
+    PathConstraints::new(leg.s.clone(), 2 * per_point, rows, x_max.to_vec())
 }
 
 /// The time-optimal profile of one leg with every limit × `scale` (1 − margin).
@@ -216,17 +230,15 @@ fn leg_profile_with(
         x_end: v1 * v1,
         discretisation: Discretisation::Interpolation,
     };
-    let mut profile = solve(&constraints(s, leg, scale, None)?, &options)?;
+    let xv = rate_limits(s, leg, scale);
+    let mut profile = solve(&constraints(s, leg, scale, &xv, None)?, &options)?;
     let damped = leg.arms.iter().any(|a| a.viscous.iter().any(|d| *d != 0.0));
     if damped {
         for _ in 0..passes {
-            profile = solve(&constraints(s, leg, scale, Some(&profile.x))?, &options)?;
+            let pc = constraints(s, leg, scale, &xv, Some(&profile.x))?;
+            profile = solve(&pc, &options)?;
         }
     }
-    let rates = rate_joints(s);
-    let xv: Vec<f64> = (0..leg.s.len())
-        .map(|k| rate_limit(s, leg, &rates, k, scale).0)
-        .collect();
     let rate_bound = (0..leg.s.len() - 1)
         .map(|k| 2.0 * (leg.s[k + 1] - leg.s[k]) / (xv[k].sqrt() + xv[k + 1].sqrt()))
         .sum();

@@ -165,6 +165,25 @@ pub(super) fn scale_range(
     limit: &[f64],
     pairs: impl Iterator<Item = (f64, f64)>,
 ) -> Result<ScaleRange, ScalingError> {
+    let r = scale_bounds(arm, limit, pairs)?;
+    if r.min > r.max {
+        return Err(ScalingError::NoCommonScale {
+            lowest: r.min_by,
+            highest: r.max_by,
+        });
+    }
+    Ok(r)
+}
+
+/// The largest lower and smallest upper bound on λ ≥ 0 from the pairs of
+/// [`scale_range`], `min > max` when they have no common point.
+///
+/// Errors: a torque that does not depend on λ over its limit.
+pub(super) fn scale_bounds(
+    arm: usize,
+    limit: &[f64],
+    pairs: impl Iterator<Item = (f64, f64)>,
+) -> Result<ScaleRange, ScalingError> {
     let joints = limit.len();
     let mut r = ScaleRange {
         min: 0.0,
@@ -172,8 +191,8 @@ pub(super) fn scale_range(
         max: f64::INFINITY,
         max_by: None,
     };
-    for (i, (base, slope)) in pairs.enumerate() {
-        let (sample, joint) = (i / joints, i % joints);
+    let (mut sample, mut joint) = (0, 0);
+    for (base, slope) in pairs {
         let limit = limit[joint];
         let at = |bound| TorqueBinding {
             arm,
@@ -191,28 +210,26 @@ pub(super) fn scale_range(
                     limit,
                 });
             }
-            continue;
-        }
-        // τ grows with λ towards +limit when slope > 0, towards −limit when < 0.
-        let (toward, away) = if slope > 0.0 {
-            ((limit, Bound::Upper), (-limit, Bound::Lower))
         } else {
-            ((-limit, Bound::Lower), (limit, Bound::Upper))
-        };
-        let hi = (toward.0 - base) / slope;
-        if hi < r.max {
-            (r.max, r.max_by) = (hi, Some(at(toward.1)));
+            // τ grows with λ towards +limit when slope > 0, towards −limit when < 0.
+            let (toward, away) = if slope > 0.0 {
+                ((limit, Bound::Upper), (-limit, Bound::Lower))
+            } else {
+                ((-limit, Bound::Lower), (limit, Bound::Upper))
+            };
+            let hi = (toward.0 - base) / slope;
+            if hi < r.max {
+                (r.max, r.max_by) = (hi, Some(at(toward.1)));
+            }
+            let lo = (away.0 - base) / slope;
+            if lo > r.min {
+                (r.min, r.min_by) = (lo, Some(at(away.1)));
+            }
         }
-        let lo = (away.0 - base) / slope;
-        if lo > r.min {
-            (r.min, r.min_by) = (lo, Some(at(away.1)));
+        joint += 1;
+        if joint == joints {
+            (sample, joint) = (sample + 1, 0);
         }
-    }
-    if r.min > r.max {
-        return Err(ScalingError::NoCommonScale {
-            lowest: r.min_by,
-            highest: r.max_by,
-        });
     }
     Ok(r)
 }

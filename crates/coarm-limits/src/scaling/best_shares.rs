@@ -1,7 +1,7 @@
 //! The fastest uniform time scaling when the constant load shares may be chosen too:
-//! a bisection on u = 1/κ² with an exact interval test of the shares at each u.
+//! a bracketing search on u = 1/κ² with an exact interval test of the shares at each u.
 
-use super::affine::{check_sampled, scale_range};
+use super::affine::{check_sampled, scale_bounds};
 use super::duration::{check_rate_arms, rate_bound};
 use super::{JointRates, ScalingError};
 
@@ -94,17 +94,17 @@ impl SharedTorques {
             + xi * (self.object_static[i] + u * self.object_dynamic[i])
     }
 
-    /// The shares ξ ∈ [0, 1] this arm admits at scale u (`None`: none).
-    fn shares_at(&self, arm: usize, u: f64) -> Option<(f64, f64)> {
+    /// The bounds `(lo, hi)` on the share ξ ∈ [0, 1] this arm admits at scale u (none
+    /// when lo > hi; `None` when a torque that no share changes is over its limit).
+    fn share_bounds(&self, arm: usize, u: f64) -> Option<(f64, f64)> {
         let v = u.sqrt();
-        let pairs = (0..self.own_static.len()).map(|i| {
-            (
-                self.own_static[i] + v * self.own_viscous[i] + u * self.own_dynamic[i],
-                self.object_static[i] + u * self.object_dynamic[i],
-            )
-        });
-        let r = scale_range(arm, &self.limit, pairs).ok()?;
-        (r.min <= 1.0).then_some((r.min, r.max.min(1.0)))
+        let own = (self.own_static.iter().zip(&self.own_viscous)).zip(&self.own_dynamic);
+        let object = self.object_static.iter().zip(&self.object_dynamic);
+        let pairs = own
+            .zip(object)
+            .map(|(((s, d), y), (os, oy))| (s + v * d + u * y, os + u * oy));
+        let r = scale_bounds(arm, &self.limit, pairs).ok()?;
+        Some((r.min, r.max.min(1.0)))
     }
 }
 
@@ -121,32 +121,55 @@ pub struct BestScaling {
     pub rate_limited: bool,
 }
 
+/// Constant shares at one scale u, and how far inside the limits they are.
+struct Fit {
+    /// ≥ 0 exactly when constant shares hold every limit at u: the least of every
+    /// arm's `hi_i − lo_i`, `1 − Σlo` and `Σhi − 1` (see [`fit`]); −∞ when a torque that
+    /// no share changes is over its limit. Continuous in u while the bounds stay finite.
+    margin: f64,
+    /// The shares, when the margin is ≥ 0.
+    xi: Option<Vec<f64>>,
+}
+
 /// Constant shares that hold every arm's limits at scale u, if any: arm i admits
 /// ξ_i ∈ [lo_i, hi_i] (an interval: its torques are affine in ξ_i), so shares exist iff
-/// Σlo ≤ 1 ≤ Σhi; then ξ_i = lo_i + θ·(hi_i − lo_i) with θ making Σξ = 1.
-fn shares_at(arms: &[SharedTorques], u: f64) -> Option<Vec<f64>> {
-    let ranges: Option<Vec<(f64, f64)>> = arms
-        .iter()
-        .enumerate()
-        .map(|(i, a)| a.shares_at(i, u))
-        .collect();
-    let ranges = ranges?;
+/// every interval is non-empty and Σlo ≤ 1 ≤ Σhi; then ξ_i = lo_i + θ·(hi_i − lo_i) with θ
+/// making Σξ = 1.
+fn fit(arms: &[SharedTorques], u: f64) -> Fit {
+    let mut ranges = Vec::with_capacity(arms.len());
+    let mut margin = f64::INFINITY;
+    for (i, a) in arms.iter().enumerate() {
+        let Some((lo, hi)) = a.share_bounds(i, u) else {
+            return Fit {
+                margin: f64::NEG_INFINITY,
+                xi: None,
+            };
+        };
+        margin = margin.min(hi - lo);
+        ranges.push((lo, hi));
+    }
     let lo: f64 = ranges.iter().map(|r| r.0).sum();
     let hi: f64 = ranges.iter().map(|r| r.1).sum();
-    if !(lo <= 1.0 && 1.0 <= hi) {
-        return None;
+    margin = margin.min(1.0 - lo).min(hi - 1.0);
+    if margin.is_nan() || margin < 0.0 {
+        return Fit { margin, xi: None };
     }
     let theta = if hi > lo { (1.0 - lo) / (hi - lo) } else { 0.0 };
-    Some(ranges.iter().map(|(l, h)| l + theta * (h - l)).collect())
+    let xi = ranges.iter().map(|(l, h)| l + theta * (h - l)).collect();
+    Fit {
+        margin,
+        xi: Some(xi),
+    }
 }
 
 /// The fastest uniform time scaling when constant shares may be chosen as well.
 ///
 /// At a given u the admissible shares are exact intervals (see [`SharedTorques`]); over
-/// u they are not (τ is bilinear in (u, ξ)), so u_max is found by bisection between the
-/// slowest motion (u → 0, which must admit shares) and an infeasible u, to `rel_tol`.
+/// u they are not (τ is bilinear in (u, ξ)), so u_max is bracketed between the slowest
+/// motion (u → 0, which must admit shares) and an infeasible u, and the bracket narrowed
+/// (false position on the shares' margin, safeguarded by bisection) to `rel_tol`.
 /// It is the upper end of the admissible u when those form an interval (as when no
-/// dynamic torque relieves a static one); otherwise a boundary of the stretch bisection
+/// dynamic torque relieves a static one); otherwise a boundary of the stretch the search
 /// brackets. Rates (empty, or one per arm) cap u in closed form.
 ///
 /// Errors: bad rates, no constant shares at rest speed ([`ScalingError::NoSharesAtRest`]),
@@ -171,7 +194,8 @@ pub fn fastest_scaling_best_shares(
         let v = rate_bound(r, arm, t.joints(), t.samples())?.0;
         cap = cap.min(v * v);
     }
-    let Some(at_rest) = shares_at(arms, 0.0) else {
+    let rest = fit(arms, 0.0);
+    let Some(at_rest) = rest.xi else {
         return Err(ScalingError::NoSharesAtRest);
     };
     let finish = |u: f64, xi: Vec<f64>, rate_limited| BestScaling {
@@ -181,30 +205,60 @@ pub fn fastest_scaling_best_shares(
         rate_limited,
     };
     if cap.is_finite()
-        && let Some(xi) = shares_at(arms, cap)
+        && let Some(xi) = fit(arms, cap).xi
     {
         return Ok(finish(cap, xi, true));
     }
     // A bracket [good, bad]: double from 1 until infeasible (or up to the rate cap).
-    let (mut good, mut good_xi) = (0.0, at_rest);
+    let (mut good, mut good_margin, mut good_xi) = (0.0, rest.margin, at_rest);
     let mut bad = cap.min(1.0);
-    loop {
-        match shares_at(arms, bad) {
+    let mut bad_margin = loop {
+        let f = fit(arms, bad);
+        match f.xi {
             Some(xi) if bad < cap => {
-                (good, good_xi) = (bad, xi);
+                (good, good_margin, good_xi) = (bad, f.margin, xi);
                 bad = (2.0 * bad).min(cap);
                 if bad > 1e300 {
                     return Err(ScalingError::UnboundedSpeedUp);
                 }
             }
-            _ => break,
+            _ => break f.margin,
         }
-    }
+    };
+    // Narrow it by false position on the margin, Illinois variant (Dowell & Jarratt,
+    // BIT 11, 1971: an end kept twice running has its margin halved), with a bisection
+    // whenever the chord leaves the bracket, the margin is infinite, or two steps did not
+    // halve the bracket: never more than about twice bisection's steps, and superlinear
+    // where the margin is smooth.
+    let (mut kept_good, mut kept_bad) = (0, 0);
+    let (mut width, mut since_halved) = (bad - good, 0);
     while bad - good > rel_tol.max(f64::EPSILON) * bad {
-        let mid = 0.5 * (good + bad);
-        match shares_at(arms, mid) {
-            Some(xi) => (good, good_xi) = (mid, xi),
-            None => bad = mid,
+        let chord = good + (bad - good) * good_margin / (good_margin - bad_margin);
+        let u = if since_halved < 2 && bad_margin.is_finite() && chord > good && chord < bad {
+            chord
+        } else {
+            0.5 * (good + bad)
+        };
+        let f = fit(arms, u);
+        match f.xi {
+            Some(xi) => {
+                (good, good_margin, good_xi) = (u, f.margin, xi);
+                (kept_bad, kept_good) = (kept_bad + 1, 0);
+                if kept_bad > 1 {
+                    bad_margin *= 0.5;
+                }
+            }
+            None => {
+                (bad, bad_margin) = (u, f.margin);
+                (kept_good, kept_bad) = (kept_good + 1, 0);
+                if kept_good > 1 {
+                    good_margin *= 0.5;
+                }
+            }
+        }
+        since_halved += 1;
+        if bad - good <= 0.5 * width {
+            (width, since_halved) = (bad - good, 0);
         }
     }
     if good == 0.0 {

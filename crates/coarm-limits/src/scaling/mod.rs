@@ -1,7 +1,7 @@
 //! Closed forms on sampled trajectories: the heaviest object of the same shape
 //! ([`heaviest_fixed`], [`heaviest_best`]) and the fastest uniform time scaling
 //! ([`fastest_scaling`]; with the shares chosen too, [`fastest_scaling_best_shares`] by
-//! bisection with an exact test of the shares). All rest on one fact: the sampled joint torques are affine in
+//! a bracketing search with an exact test of the shares). All rest on one fact: the sampled joint torques are affine in
 //! one scalar, so each joint and sample admits an interval of it and the answer is the
 //! intersection ([`AffineTorques::range`]).
 

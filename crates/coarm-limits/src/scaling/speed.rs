@@ -103,7 +103,7 @@ impl SpeedTorques {
     ///
     /// Errors: a torque that does not change with v over its limit.
     pub fn admissible(&self, arm: usize) -> Result<SpeedSet, ScalingError> {
-        let mut set = SpeedSet::all();
+        let (mut set, mut scratch) = (SpeedSet::all(), SpeedSet::all());
         for i in 0..self.fixed.len() {
             let (sample, joint) = (i / self.joints, i % self.joints);
             let limit = self.limit[joint];
@@ -128,8 +128,21 @@ impl SpeedTorques {
                 }
                 continue;
             }
-            set = set.intersect(&below(b, d, f - limit, at(Bound::Upper)));
-            set = set.intersect(&below(-b, -d, -f - limit, at(Bound::Lower)));
+            // Intersected in place, two buffers in turn: no allocation per constraint.
+            for (b, d, c, by) in [
+                (b, d, f - limit, at(Bound::Upper)),
+                (-b, -d, -f - limit, at(Bound::Lower)),
+            ] {
+                let spans = below_spans(b, d, c, by);
+                if spans.is_empty() {
+                    return Ok(SpeedSet::empty((by, by)));
+                }
+                intersect_into(&set.intervals, &spans, &mut scratch);
+                std::mem::swap(&mut set, &mut scratch);
+                if set.emptied_by.is_some() {
+                    return Ok(set);
+                }
+            }
         }
         Ok(set)
     }
@@ -203,44 +216,51 @@ impl SpeedSet {
         if let Some(by) = self.emptied_by.or(other.emptied_by) {
             return SpeedSet::empty(by);
         }
-        let (mut out, mut a, mut b) = (Vec::new(), 0, 0);
-        let mut failed = None;
-        while a < self.intervals.len() && b < other.intervals.len() {
-            let (x, y) = (&self.intervals[a], &other.intervals[b]);
-            let (lo, lo_by) = if x.lo >= y.lo {
-                (x.lo, x.lo_by)
-            } else {
-                (y.lo, y.lo_by)
-            };
-            let (hi, hi_by) = if x.hi <= y.hi {
-                (x.hi, x.hi_by)
-            } else {
-                (y.hi, y.hi_by)
-            };
-            if lo <= hi {
-                out.push(SpeedInterval {
-                    lo,
-                    lo_by,
-                    hi,
-                    hi_by,
-                });
-            } else {
-                failed = Some((lo_by, hi_by));
-            }
-            if x.hi <= y.hi {
-                a += 1;
-            } else {
-                b += 1;
-            }
+        let mut out = SpeedSet::all();
+        intersect_into(&self.intervals, &other.intervals, &mut out);
+        out
+    }
+}
+
+/// The intersection of two sorted lists of disjoint intervals, each non-empty, into
+/// `out` (its intervals replaced; when nothing is left, the two ends that failed to meet
+/// last).
+fn intersect_into(x: &[SpeedInterval], y: &[SpeedInterval], out: &mut SpeedSet) {
+    out.intervals.clear();
+    let (mut a, mut b, mut failed) = (0, 0, None);
+    while a < x.len() && b < y.len() {
+        let (x, y) = (&x[a], &y[b]);
+        let (lo, lo_by) = if x.lo >= y.lo {
+            (x.lo, x.lo_by)
+        } else {
+            (y.lo, y.lo_by)
+        };
+        let (hi, hi_by) = if x.hi <= y.hi {
+            (x.hi, x.hi_by)
+        } else {
+            (y.hi, y.hi_by)
+        };
+        if lo <= hi {
+            out.intervals.push(SpeedInterval {
+                lo,
+                lo_by,
+                hi,
+                hi_by,
+            });
+        } else {
+            failed = Some((lo_by, hi_by));
         }
-        if out.is_empty() {
-            return SpeedSet::empty(failed.unwrap_or((None, None)));
-        }
-        SpeedSet {
-            intervals: out,
-            emptied_by: None,
+        if x.hi <= y.hi {
+            a += 1;
+        } else {
+            b += 1;
         }
     }
+    out.emptied_by = if out.intervals.is_empty() {
+        Some(failed.unwrap_or((None, None)))
+    } else {
+        None
+    };
 }
 
 /// The v ≥ 0 with `b·v² + d·v + c ≤ 0`, each finite end set by `by`.
@@ -258,30 +278,50 @@ impl SpeedSet {
 /// assert_eq!((s.intervals[0].lo, s.intervals[0].hi), (1.0, 2.0));
 /// ```
 pub fn below(b: f64, d: f64, c: f64, by: Option<ScalingLimit>) -> SpeedSet {
+    let spans = below_spans(b, d, c, by);
+    if spans.is_empty() {
+        SpeedSet::empty((by, by))
+    } else {
+        SpeedSet {
+            intervals: spans.to_vec(),
+            emptied_by: None,
+        }
+    }
+}
+
+/// The intervals of [`below`], at most two, in a buffer of two: `(buffer, count)`.
+struct Spans([SpeedInterval; 2], usize);
+
+impl std::ops::Deref for Spans {
+    type Target = [SpeedInterval];
+    fn deref(&self) -> &[SpeedInterval] {
+        &self.0[..self.1]
+    }
+}
+
+/// [`below`] without allocating.
+fn below_spans(b: f64, d: f64, c: f64, by: Option<ScalingLimit>) -> Spans {
     let span = |lo: f64, lo_by, hi: f64, hi_by| SpeedInterval {
         lo,
         lo_by,
         hi,
         hi_by,
     };
-    let raw: Vec<SpeedInterval> = if b == 0.0 {
+    let all = span(f64::NEG_INFINITY, None, f64::INFINITY, None);
+    let (raw, n) = if b == 0.0 {
         if d > 0.0 {
-            vec![span(f64::NEG_INFINITY, None, -c / d, by)]
+            ([span(f64::NEG_INFINITY, None, -c / d, by), all], 1)
         } else if d < 0.0 {
-            vec![span(-c / d, by, f64::INFINITY, None)]
+            ([span(-c / d, by, f64::INFINITY, None), all], 1)
         } else if c <= 0.0 {
-            vec![span(f64::NEG_INFINITY, None, f64::INFINITY, None)]
+            ([all, all], 1)
         } else {
-            Vec::new()
+            ([all, all], 0)
         }
     } else {
         let disc = d * d - 4.0 * b * c;
         if disc < 0.0 {
-            if b > 0.0 {
-                Vec::new()
-            } else {
-                vec![span(f64::NEG_INFINITY, None, f64::INFINITY, None)]
-            }
+            ([all, all], if b > 0.0 { 0 } else { 1 })
         } else {
             let q = -0.5 * (d + d.signum() * disc.sqrt());
             let (r1, r2) = if q == 0.0 {
@@ -291,32 +331,27 @@ pub fn below(b: f64, d: f64, c: f64, by: Option<ScalingLimit>) -> SpeedSet {
                 (x.min(y), x.max(y))
             };
             if b > 0.0 {
-                vec![span(r1, by, r2, by)]
+                ([span(r1, by, r2, by), all], 1)
             } else {
-                vec![
-                    span(f64::NEG_INFINITY, None, r1, by),
-                    span(r2, by, f64::INFINITY, None),
-                ]
+                (
+                    [
+                        span(f64::NEG_INFINITY, None, r1, by),
+                        span(r2, by, f64::INFINITY, None),
+                    ],
+                    2,
+                )
             }
         }
     };
-    let cut: Vec<SpeedInterval> = raw
-        .into_iter()
-        .filter(|i| i.hi >= 0.0)
-        .map(|i| {
-            if i.lo < 0.0 {
-                span(0.0, None, i.hi, i.hi_by)
-            } else {
-                i
-            }
-        })
-        .collect();
-    if cut.is_empty() {
-        SpeedSet::empty((by, by))
-    } else {
-        SpeedSet {
-            intervals: cut,
-            emptied_by: None,
-        }
+    // Cut to v ≥ 0.
+    let mut out = Spans([all, all], 0);
+    for i in raw.into_iter().take(n).filter(|i| i.hi >= 0.0) {
+        out.0[out.1] = if i.lo < 0.0 {
+            span(0.0, None, i.hi, i.hi_by)
+        } else {
+            i
+        };
+        out.1 += 1;
     }
+    out
 }

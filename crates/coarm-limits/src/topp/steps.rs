@@ -159,26 +159,27 @@ impl Steps {
 
     /// `lo ≤ a·u + b·x + c ≤ hi` as bounds on u: `u ≤/≥ (end − c)/a − (b/a)·x`.
     fn push_row(&mut self, row: &Row, a: f64, point: usize, index: usize) {
-        let q = -row.b / a;
-        for (end, bound) in [(row.hi, Bound::Upper), (row.lo, Bound::Lower)] {
-            if end.is_infinite() {
-                continue;
+        let inv = 1.0 / a;
+        let q = -row.b * inv;
+        // An upper end bounds u from above where a > 0, a lower end where a < 0.
+        let (above, below) = if a > 0.0 {
+            (Side::Upper, Side::Lower)
+        } else {
+            (Side::Lower, Side::Upper)
+        };
+        for (end, bound, side) in [(row.hi, Bound::Upper, above), (row.lo, Bound::Lower, below)] {
+            if end.is_finite() {
+                self.lines.push(Line {
+                    p: (end - row.c) * inv,
+                    q,
+                    side,
+                    source: Source::Row {
+                        point,
+                        row: index,
+                        bound,
+                    },
+                });
             }
-            let bounds_u_above = (bound == Bound::Upper) == (a > 0.0);
-            self.lines.push(Line {
-                p: (end - row.c) / a,
-                q,
-                side: if bounds_u_above {
-                    Side::Upper
-                } else {
-                    Side::Lower
-                },
-                source: Source::Row {
-                    point,
-                    row: index,
-                    bound,
-                },
-            });
         }
     }
 
