@@ -270,7 +270,23 @@ fn bad_new_input_exits_2_naming_it_and_writes_nothing() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(&says), "{args:?}: {err}");
         assert!(!out_path.exists());
+        assert!(!dir.path().join("scene.schema.json").exists(), "{args:?}");
     }
+    // A scene that cannot be written (its path is a directory): no schema beside it either.
+    let taken = dir.path().join("taken.toml");
+    std::fs::create_dir(&taken).unwrap();
+    let out = coarm(&[
+        "new",
+        taken.to_str().unwrap(),
+        "--object",
+        "box:0.4,0.3,0.2:5",
+        "--arm",
+        &puma,
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("is a directory"), "{err}");
+    assert!(!dir.path().join("scene.schema.json").exists());
     // The error names the tool links the URDF has.
     let out = coarm(&["new", o, "--object", "box:0.4,0.3,0.2:5", "--arm", &no_tool]);
     assert!(

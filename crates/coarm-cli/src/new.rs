@@ -2,7 +2,7 @@
 //! placed as `coarm place` does.
 
 use crate::InputError;
-use crate::place::{summary, to_input, verdict, write_whole};
+use crate::place::{summary, to_input, verdict, written};
 use coarm_place::Requirements;
 use coarm_place::author::{ArmSpec, BoxObject, Face, GraspSpec, NewScene, create};
 use std::path::PathBuf;
@@ -92,14 +92,27 @@ pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     };
     let created = create(&spec, &args.output, args.floor, req).map_err(to_input)?;
     // An editor's TOML language server (taplo) completes and checks the scene from the
-    // schema beside it; an existing schema file is left as it is.
-    write_whole(
+    // schema beside it; an existing schema file is left as it is. Both are written
+    // before either replaces anything, and the schema goes if the scene cannot follow.
+    let scene = written(
         &args.output,
         &format!("#:schema ./{SCHEMA_FILE}\n{}", created.text),
     )?;
-    let schema = args.output.with_file_name(SCHEMA_FILE);
-    if !schema.exists() {
-        write_whole(&schema, &coarm_scene::json_schema())?;
+    let schema_path = args.output.with_file_name(SCHEMA_FILE);
+    let schema = if schema_path.exists() {
+        None
+    } else {
+        Some(written(&schema_path, &coarm_scene::json_schema())?)
+    };
+    let failed = |e: coarm_log::LogError| InputError(e.to_string());
+    if let Some(schema) = schema {
+        schema.commit().map_err(failed)?;
+        if let Err(e) = scene.commit() {
+            let _ = std::fs::remove_file(&schema_path);
+            return Err(failed(e));
+        }
+    } else {
+        scene.commit().map_err(failed)?;
     }
     let seconds = clock.elapsed().as_secs_f64();
     print!(

@@ -135,14 +135,21 @@ fn placed_text(
 
 /// Writes `text` to `out` whole or not at all (a temporary file renamed over it).
 pub fn write_whole(out: &Path, text: &str) -> Result<(), InputError> {
-    let io = |e: coarm_log::LogError| InputError(e.to_string());
-    let mut pending = coarm_log::Pending::create(out).map_err(io)?;
+    written(out, text)?
+        .commit()
+        .map(|_| ())
+        .map_err(|e| InputError(e.to_string()))
+}
+
+/// `text` written to a temporary file beside `out`, which replaces `out` on
+/// [`coarm_log::Pending::commit`] (dropped uncommitted, it leaves nothing).
+pub fn written(out: &Path, text: &str) -> Result<coarm_log::Pending, InputError> {
+    let mut pending = coarm_log::Pending::create(out).map_err(|e| InputError(e.to_string()))?;
     pending
         .file()
         .write_all(text.as_bytes())
         .map_err(|e| InputError(format!("{}: {e}", out.display())))?;
-    pending.commit().map_err(io)?;
-    Ok(())
+    Ok(pending)
 }
 
 /// The placed poses, their margins, the runners-up and the search's figures.
