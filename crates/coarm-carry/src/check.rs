@@ -10,6 +10,11 @@ use crate::{ArmSample, CarryError, Rig, Run};
 use coarm_robot::{Joint, PackagePath};
 use coarm_scene::Scene;
 
+/// Joint rates below this (rad/s or m/s) are rounding noise of a joint that does not
+/// move: the task's solve is exact to ~1e-16 relative, and the slowest joint motion that
+/// matters is many orders above.
+pub const RATE_NOISE: f64 = 1e-12;
+
 /// A peak value and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Peak {
@@ -137,7 +142,10 @@ impl JointReport {
     /// Adds the joint's position, rate and torque at time `t`.
     fn add(&mut self, q: f64, qd: f64, tau: f64, t: f64) {
         self.torque.keep_max(tau.abs(), t);
-        self.rate.keep_max(qd.abs(), t);
+        // A joint that does not move has rates of rounding noise (~1e-16): its peak is 0
+        // at the first sample, not at whichever sample the noise was largest.
+        let rate = if qd.abs() < RATE_NOISE { 0.0 } else { qd.abs() };
+        self.rate.keep_max(rate, t);
         self.position_range = (self.position_range.0.min(q), self.position_range.1.max(q));
         if self.velocity_limit.is_some_and(|v| qd.abs() > v) {
             self.velocity_violations.add(t);

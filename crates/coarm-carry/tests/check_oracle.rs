@@ -200,3 +200,52 @@ fn check_reports_the_minima_and_contacts_of_the_exhaustive_computation() {
         "some scene collides, so the comparison tests contacts"
     );
 }
+
+/// Each joint's peak rate is the largest |q̇| of a plain run, at its (first) time; a joint that
+/// does not move (every |q̇| below `RATE_NOISE`, rounding noise) peaks at 0 at the start
+/// rather than wherever the noise was largest. The paper's board has such joints (the
+/// PUMAs' waists and wrist rolls), so the case is exercised.
+#[test]
+fn peak_rates_are_the_runs_largest_and_still_joints_peak_at_zero_at_the_start() {
+    use coarm_carry::check::RATE_NOISE;
+    let mut still = 0;
+    for (name, scene) in scenes() {
+        let rigs = coarm_carry::rigs(&scene).unwrap();
+        let xi = shares(&scene, &rigs).unwrap().xi;
+        let dt = scene.dt.max(0.02);
+        let report = check(&scene, &rigs, &xi, dt, &PackagePath::default(), |_, _| {}).unwrap();
+        let mut largest: Vec<Vec<(f64, f64)>> = rigs
+            .iter()
+            .map(|r| vec![(0.0, f64::NAN); r.dof()])
+            .collect();
+        let mut run = Run::new(&scene, &rigs, &xi, dt).unwrap();
+        while let Some(s) = run.next_sample().unwrap() {
+            for (arm, peaks) in s.arms.iter().zip(&mut largest) {
+                for (qd, peak) in arm.qd.iter().zip(peaks.iter_mut()) {
+                    // On a plateau (equal within 1e-9, relative) the first time, as documented.
+                    if peak.1.is_nan() || qd.abs() > peak.0 * (1.0 + 1e-9) {
+                        *peak = (qd.abs(), s.object.t);
+                    }
+                }
+            }
+        }
+        let start = scene.trajectory.start();
+        for (arm, peaks) in report.arms.iter().zip(&largest) {
+            for (joint, &(value, t)) in arm.joints.iter().zip(peaks) {
+                let what = format!("{name} {} {}", arm.name, joint.name);
+                if value < RATE_NOISE {
+                    still += 1;
+                    assert_eq!((joint.rate.value, joint.rate.t), (0.0, start), "{what}");
+                } else {
+                    assert!((joint.rate.value - value).abs() <= 1e-9 * value, "{what}");
+                    assert!(
+                        (joint.rate.t - t).abs() < 1e-12,
+                        "{what}: {} vs {t}",
+                        joint.rate.t
+                    );
+                }
+            }
+        }
+    }
+    assert!(still > 0, "no joint stood still");
+}
