@@ -319,8 +319,8 @@ impl<'c> Run<'c> {
 
     /// Makes the next step's IK start from `q` (one per arm) instead of the prediction
     /// from the last sample: for a run along poses whose joint positions another run has
-    /// found (the held-still pass of the limits follows the moving one), so that IK
-    /// starts where it already solves.
+    /// found, so that IK starts where it already solves (and a redundant arm stays on
+    /// the same configuration).
     pub fn start_next_from<'q>(&mut self, q: impl IntoIterator<Item = &'q DVector<f64>>) {
         for (w, q) in self.work.iter_mut().zip(q) {
             w.q_guess.copy_from(q);
