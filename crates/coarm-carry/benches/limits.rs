@@ -1,10 +1,10 @@
 //! `coarm limits` against `coarm check` on the paper's scene, in the same run: the work
-//! of each command after the scene and robots are loaded. `limits` samples the carry twice
-//! (nominal and held still), computes the heaviest object and the fastest uniform timing
-//! for the scene's and the best shares, then samples the path (three pipeline steps per
-//! grid point) and runs TOPP-RA with the scene's shares and in the search for the best
-//! constant shares; `check` runs the carry once with collision and singularity
-//! tracking. Goal: limits within 3× check.
+//! of each command after the scene and robots are loaded. `limits` samples the carry
+//! (each sample also re-evaluated held still), computes the heaviest object and the
+//! fastest uniform timing for the scene's and the best shares, then samples the path (a
+//! step and two re-evaluations at its pose per grid point) and runs TOPP-RA with the
+//! scene's shares and in the search for the best constant shares; `check` runs the carry
+//! once with collision and singularity tracking. Goal: limits within 3× check.
 
 use coarm_carry::limits::path::sample_path;
 use coarm_carry::limits::topp::time_optimal;
