@@ -41,6 +41,12 @@ fn subtree_mass(urdf: &Path, link: &str) -> f64 {
 /// A scene in which both arms hold a box at rest: each grasp is where the arm's tool is at
 /// a chosen configuration (its q0), the box's centre midway between them.
 fn scene(lock_torso: bool) -> Scene {
+    scene_from("base_footprint", lock_torso)
+}
+
+/// [`scene`] with the arms' chains starting at link `root` (the torso lift lies above
+/// `torso_lift_link`: then it is held at its `locked` value, outside both chains).
+fn scene_from(root: &str, lock_torso: bool) -> Scene {
     let urdf = tiago();
     let lock = if lock_torso {
         r#"lock = ["torso_lift_joint"]"#
@@ -54,7 +60,7 @@ fn scene(lock_torso: bool) -> Scene {
     let mut poses = Vec::new();
     for side in ["left", "right"] {
         let spec = ChainSpec {
-            root: Some("base_footprint".into()),
+            root: Some(root.into()),
             tool: format!("arm_{side}_7_link"),
             locked: HashMap::from([("torso_lift_joint".to_string(), 0.2)]),
             lock: vec!["torso_lift_joint".into()],
@@ -72,14 +78,18 @@ fn scene(lock_torso: bool) -> Scene {
         let r = pose.rotation.to_rotation_matrix().matrix().transpose();
         let row = |i: usize| format!("[{}, {}, {}]", r[(i, 0)], r[(i, 1)], r[(i, 2)]);
         // Unlocked, the lift is the chain's first joint.
-        let lift = if lock_torso { "" } else { "0.2, " };
+        let lift = if lock_torso || root != "base_footprint" {
+            ""
+        } else {
+            "0.2, "
+        };
         let q = lift.to_string() + &arm_q(side).map(|x| x.to_string()).join(", ");
         arms += &format!(
             r#"
 [[arm]]
 name = "{side}"
 urdf = "{urdf}"
-root = "base_footprint"
+root = "{root}"
 tool = {{ link = "arm_{side}_7_link" }}
 locked = {{ torso_lift_joint = 0.2 }}
 {lock}
@@ -148,6 +158,41 @@ fn a_locked_torso_lift_holds_the_weight_of_both_arms_and_the_box() {
     assert_eq!(lift.effort_limit, Some(2000.0));
     // Only joints on the arms' paths are listed: not the wheels, head or fingers.
     assert_eq!(report.held.len(), 1, "{:?}", report.held);
+}
+
+/// The same hold with each arm's chain starting above the lift (root `torso_lift_link`):
+/// the lift is no joint of either chain, yet it carries both, and holds the same weight.
+#[test]
+fn a_lift_above_the_arms_roots_holds_the_same_weight() {
+    let scene = scene_from("torso_lift_link", false);
+    let rigs = coarm_carry::rigs(&scene).unwrap();
+    assert!(
+        rigs.iter().all(|r| r.dof() == 7),
+        "the lift is outside the chains"
+    );
+    let report = check(
+        &scene,
+        &rigs,
+        &[0.5, 0.5],
+        0.1,
+        &PackagePath::default(),
+        |_, _| (),
+    )
+    .unwrap();
+    assert!(report.held_notes.is_empty(), "{:?}", report.held_notes);
+    let lift = report
+        .held
+        .iter()
+        .find(|h| h.name == "torso_lift_joint")
+        .unwrap_or_else(|| panic!("torso lift not listed: {:?}", report.held));
+    assert_eq!(lift.arms, ["left", "right"]);
+    assert_eq!(lift.value, 0.2);
+    let weight = G * (subtree_mass(&tiago(), "torso_lift_link") + BOX_MASS);
+    let held = lift.torque.finite().unwrap();
+    assert!(
+        (held - weight).abs() < 1e-9 * weight,
+        "lift holds {held} N, weight above it {weight} N"
+    );
 }
 
 #[test]
