@@ -1,7 +1,7 @@
 //! Feasibility of a carry: every joint's torque, rate and position against its limits,
 //! IK failures, nearness to singularity, along the whole trajectory.
 
-use crate::collide::{Collisions, Contact};
+use crate::collide::{ColliderCache, Collisions, Contact};
 use crate::held::{HeldJoint, HeldLoads};
 pub use crate::run::IkIssue;
 use crate::singular::SingularityWatch;
@@ -332,6 +332,28 @@ pub fn check(
     xi: &[f64],
     dt: f64,
     packages: &PackagePath,
+    progress: impl FnMut(usize, usize),
+) -> Result<Report, CarryError> {
+    check_with(
+        scene,
+        rigs,
+        xi,
+        dt,
+        packages,
+        &ColliderCache::default(),
+        progress,
+    )
+}
+
+/// [`check`] with collision geometry taken from `colliders` when it holds it (read and
+/// kept there otherwise): for many checks of the same robots, as a sweep's rows.
+pub fn check_with(
+    scene: &Scene,
+    rigs: &[Rig],
+    xi: &[f64],
+    dt: f64,
+    packages: &PackagePath,
+    colliders: &ColliderCache,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Report, CarryError> {
     let total = scene.trajectory.sample_times(dt).count();
@@ -341,7 +363,7 @@ pub fn check(
         .map(|(rig, &xi)| ArmReport::new(rig, xi))
         .collect();
     let mut evidence: Vec<ArmEvidence> = rigs.iter().map(ArmEvidence::new).collect();
-    let mut collisions = Collisions::new(scene, rigs, packages)?;
+    let mut collisions = Collisions::new(scene, rigs, packages, colliders)?;
     let mut held = HeldLoads::new(scene, rigs)?;
     let mut watches = vec![SingularityWatch::default(); rigs.len()];
     let mut run = Run::new(scene, rigs, xi, dt)?;

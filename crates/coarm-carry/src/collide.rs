@@ -15,6 +15,7 @@ use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_inters
 use coarm_scene::Scene;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// Two bodies found overlapping.
 #[derive(Debug, Clone, PartialEq)]
@@ -163,29 +164,58 @@ fn enclosing(spheres: &[Sphere]) -> Option<Sphere> {
     })
 }
 
-/// The colliders read so far in one [`Collisions::new`]: a URDF shared by several arms
-/// (a ring of one robot, Baxter's two arms) is read once. A collider is reused for an arm
-/// whose model has the same frames in the same order, so that every shape's frame is
-/// the same link.
+/// Collision geometry read once: by URDF, `package://` search roots and the model's
+/// frames (a collider is reused for a model with the same frames in the same order, so
+/// that every shape's frame is the same link). One [`Collisions::new`] reads a URDF
+/// shared by several arms (a ring of one robot, Baxter's two arms) once; a cache kept
+/// across checks ([`crate::check::check_with`]: the rows of a sweep, on any thread)
+/// reads it once for all.
 #[derive(Default)]
-struct ReadColliders {
-    read: Vec<(PathBuf, Vec<String>, Collider)>,
+pub struct ColliderCache {
+    read: Mutex<Vec<Read>>,
 }
 
-impl ReadColliders {
+impl std::fmt::Debug for ColliderCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let read = self.read.lock().unwrap_or_else(|e| e.into_inner());
+        let urdfs: Vec<_> = read.iter().map(|r| &r.urdf).collect();
+        f.debug_struct("ColliderCache")
+            .field("read", &urdfs)
+            .finish()
+    }
+}
+
+/// A collider read, and what it was read for.
+struct Read {
+    urdf: PathBuf,
+    roots: Vec<PathBuf>,
+    frames: Vec<String>,
+    collider: Collider,
+}
+
+impl ColliderCache {
+    /// How many colliders it holds.
+    pub fn len(&self) -> usize {
+        self.read.lock().unwrap_or_else(|e| e.into_inner()).len()
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The collision geometry of `urdf` placed on `rig`'s model.
-    fn of(
-        &mut self,
-        urdf: &Path,
-        rig: &Rig,
-        packages: &PackagePath,
-    ) -> Result<Collider, CarryError> {
+    fn of(&self, urdf: &Path, rig: &Rig, packages: &PackagePath) -> Result<Collider, CarryError> {
         let frames = || rig.model.frame_names();
-        let same = |(path, names, _): &&(PathBuf, Vec<String>, Collider)| {
-            path == urdf && names.iter().map(String::as_str).eq(frames())
+        let same = |r: &&Read| {
+            r.urdf == urdf
+                && r.roots == packages.roots()
+                && r.frames.iter().map(String::as_str).eq(frames())
         };
-        if let Some((_, _, collider)) = self.read.iter().find(same) {
-            return Ok(collider.clone());
+        // Held while reading: another thread that needs the same URDF waits for it.
+        let mut read = self.read.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(r) = read.iter().find(same) {
+            return Ok(r.collider.clone());
         }
         let collider = Collider::from_urdf_file(urdf, &rig.model, packages).map_err(|e| {
             CarryError::Robot {
@@ -194,9 +224,12 @@ impl ReadColliders {
                 error: Box::new(e),
             }
         })?;
-        let names = frames().map(str::to_string).collect();
-        self.read
-            .push((urdf.to_path_buf(), names, collider.clone()));
+        read.push(Read {
+            urdf: urdf.to_path_buf(),
+            roots: packages.roots().to_vec(),
+            frames: frames().map(str::to_string).collect(),
+            collider: collider.clone(),
+        });
         Ok(collider)
     }
 }
@@ -240,16 +273,20 @@ pub struct Collisions {
 }
 
 impl Collisions {
-    /// Reads every arm's collision geometry (meshes found through `packages`); the object
-    /// is its `box`, if given.
-    pub fn new(scene: &Scene, rigs: &[Rig], packages: &PackagePath) -> Result<Self, CarryError> {
+    /// Every arm's collision geometry (meshes found through `packages`), read or taken
+    /// from `cache`; the object is its `box`, if given.
+    pub fn new(
+        scene: &Scene,
+        rigs: &[Rig],
+        packages: &PackagePath,
+        cache: &ColliderCache,
+    ) -> Result<Self, CarryError> {
         let mut unchecked = Vec::new();
         let mut arms = Vec::with_capacity(rigs.len());
         let robots = crate::held::robot_of_each_arm(scene);
-        let mut read = ReadColliders::default();
         for ((rig, arm), &robot) in rigs.iter().zip(&scene.arms).zip(&robots) {
             let urdf = &arm.robot.as_ref().expect("a rig has a robot").urdf;
-            let collider = read.of(urdf, rig, packages)?;
+            let collider = cache.of(urdf, rig, packages)?;
             let holding = rigid_with(&rig.model, rig.tool);
             let holds = collider
                 .shapes

@@ -249,3 +249,36 @@ fn peak_rates_are_the_runs_largest_and_still_joints_peak_at_zero_at_the_start() 
     }
     assert!(still > 0, "no joint stood still");
 }
+
+/// A check with collision geometry from a cache (a sweep's rows, `check_with`) reports
+/// exactly what a check that reads it does, the first time and when the cache is warm;
+/// the cache holds one collider per URDF (the PUMA pair's two robots, the rings' one).
+#[test]
+fn checks_with_a_collider_cache_report_the_same() {
+    use coarm_carry::check::check_with;
+    use coarm_carry::collide::ColliderCache;
+    let mut all = scenes();
+    all.push(("ring of 8".into(), ring::ring(8)));
+    for (name, scene) in all {
+        let rigs = coarm_carry::rigs(&scene).unwrap();
+        let xi = shares(&scene, &rigs).unwrap().xi;
+        let dt = scene.dt.max(0.02);
+        let packages = PackagePath::default();
+        let read = check(&scene, &rigs, &xi, dt, &packages, |_, _| {}).unwrap();
+        let cache = ColliderCache::default();
+        for pass in ["cold", "warm"] {
+            let cached = check_with(&scene, &rigs, &xi, dt, &packages, &cache, |_, _| {});
+            assert_eq!(
+                format!("{read:?}"),
+                format!("{:?}", cached.unwrap()),
+                "{name} {pass}"
+            );
+        }
+        let urdfs: std::collections::BTreeSet<_> = scene
+            .arms
+            .iter()
+            .map(|a| a.robot.as_ref().unwrap().urdf.clone())
+            .collect();
+        assert_eq!(cache.len(), urdfs.len(), "{name}");
+    }
+}

@@ -6,7 +6,8 @@ use crate::PlaceError;
 use crate::assess::{Assessment, Requirements, assess};
 use crate::pose::BasePose;
 use crate::reach::Workspace;
-use coarm_carry::check::check;
+use coarm_carry::check::check_with;
+use coarm_carry::collide::ColliderCache;
 use coarm_carry::xi::{XiChoice, resolve, shares};
 use coarm_carry::{Rig, grasp_pose};
 use coarm_robot::PackagePath;
@@ -32,6 +33,8 @@ pub struct Problem<'a> {
     /// The shares an arm is assessed at when it is evaluated alone.
     pub reference_xi: Vec<f64>,
     packages: PackagePath,
+    /// Collision geometry, read once for every evaluation (and thread).
+    colliders: ColliderCache,
     /// Sample step while searching.
     pub search_dt: f64,
     evaluated: AtomicUsize,
@@ -102,6 +105,7 @@ impl<'a> Problem<'a> {
             req,
             reference_xi,
             packages: PackagePath::with_environment(&[]),
+            colliders: ColliderCache::default(),
             search_dt: (duration / SEARCH_SAMPLES).max(scene.dt),
             evaluated: AtomicUsize::new(0),
             centre: object.position.xy(),
@@ -162,7 +166,8 @@ impl<'a> Problem<'a> {
         alone.arms = vec![arm];
         alone.xi = XiPolicy::Given(vec![1.0]);
         let rig = [self.rig_at(i, pose)];
-        match check(&alone, &rig, &[1.0], dt, &self.packages, |_, _| {}) {
+        let (packages, colliders) = (&self.packages, &self.colliders);
+        match check_with(&alone, &rig, &[1.0], dt, packages, colliders, |_, _| {}) {
             Ok(report) => assess(&report, &self.reference_xi[i..=i], &self.req),
             Err(e) => Assessment::unreachable(e.to_string()),
         }
@@ -178,12 +183,13 @@ impl<'a> Problem<'a> {
             .enumerate()
             .map(|(i, p)| self.rig_at(i, p))
             .collect();
-        let report = match check(
+        let report = match check_with(
             &scene,
             &rigs,
             &self.reference_xi,
             dt,
             &self.packages,
+            &self.colliders,
             |_, _| {},
         ) {
             Ok(report) => report,

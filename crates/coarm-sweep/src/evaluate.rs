@@ -5,7 +5,8 @@
 use crate::key::Target;
 use crate::plan::Plan;
 use crate::spec::Setting;
-use coarm_carry::check::{Report, check};
+use coarm_carry::check::{Report, check_with};
+use coarm_carry::collide::ColliderCache;
 use coarm_carry::limits::Sampled;
 use coarm_carry::xi::{Shares, shares};
 use coarm_carry::{CarryError, Rig};
@@ -156,6 +157,8 @@ pub struct Evaluator {
     /// Where `package://` collision meshes are found (the environment's search path),
     /// shared by every row so each package is looked for once.
     packages: coarm_robot::PackagePath,
+    /// Collision geometry, read once for every row (and thread).
+    colliders: ColliderCache,
     /// Also each row's heaviest payload and fastest duration.
     limits: bool,
 }
@@ -186,6 +189,7 @@ impl Evaluator {
             cache,
             dt,
             packages: coarm_robot::PackagePath::with_environment(&[]),
+            colliders: ColliderCache::default(),
             limits: false,
         })
     }
@@ -256,7 +260,8 @@ impl Evaluator {
             Ok(shares) => shares,
             Err(e) => return carry_failed(Vec::new(), e),
         };
-        let report = match check(&scene, &rigs, &xi, dt, &self.packages, |_, _| {}) {
+        let (packages, colliders) = (&self.packages, &self.colliders);
+        let report = match check_with(&scene, &rigs, &xi, dt, packages, colliders, |_, _| {}) {
             Ok(report) => report,
             Err(e) => return carry_failed(xi, e),
         };
