@@ -2,7 +2,7 @@
 //! pose, twist and acceleration → IK (warm-started) → q̇, q̈ from J and J̇q̇ →
 //! τ = ID + drive + Jᵀw (drive: armature, viscous and Coulomb friction of the joints' motors).
 
-use crate::task::{Task, smallest_singular_value, structural_part};
+use crate::task::{Task, TaskStorage, smallest_singular_value, structural_part};
 use crate::{ArmRef, CarryError, Rig};
 use coarm_robot::{Data, IkFailureKind};
 use coarm_scene::{ObjectState, Scene};
@@ -76,6 +76,8 @@ pub struct Sample {
 struct Work {
     data: Data,
     jac: Matrix6xX<f64>,
+    /// The factors of the task J q̇ = V, q̈ from one sample to the next.
+    task: TaskStorage,
     /// IK seed: the previous sample's q, advanced by its q̇ and q̈ to this sample's time.
     q_guess: DVector<f64>,
     /// Time of the previous sample.
@@ -137,6 +139,7 @@ impl<'c> Run<'c> {
             .map(|r| Work {
                 data: r.model.new_data(),
                 jac: Matrix6xX::zeros(r.dof()),
+                task: TaskStorage::default(),
                 q_guess: r.q0.clone(),
                 t_prev: f64::NAN,
                 qdd_before: DVector::zeros(r.dof()),
@@ -422,7 +425,7 @@ fn follow_grasp(
         what,
         residual,
     };
-    let task = Task::new(&w.jac, &rig.ik.options().mask);
+    let task = Task::new(&w.jac, &rig.ik.options().mask, &mut w.task);
     let residual = task.solve(&twist, &mut out.qd);
     if residual > MOTION_TOLERANCE * (1.0 + twist.norm()) && out.ik_failure.is_none() {
         return Err(cannot(

@@ -53,13 +53,20 @@ enum TaskFactor {
 }
 
 impl TaskFactor {
-    /// The factors of the task rows `rows` (k of them) of `jac` (n ≤ 6 columns).
-    fn new(jac: &Matrix6xX<f64>, mask: &[bool; 6], (rows, k): ([usize; 6], usize)) -> Self {
+    /// Factors the task rows `rows` (k of them) of `jac` (n ≤ 6 columns) into `self`: a
+    /// square factor is written in place (no 300-byte move per sample).
+    fn refactor(&mut self, jac: &Matrix6xX<f64>, mask: &[bool; 6], (rows, k): ([usize; 6], usize)) {
         let n = jac.ncols();
         if k == n {
             let cols = jac.as_slice();
-            if let Some(lu) = SquareLu::from_entries(k, |i, j| cols[6 * j + rows[i]]) {
-                return TaskFactor::Square(lu);
+            if !matches!(self, TaskFactor::Square(_)) {
+                *self = TaskFactor::Square(SquareLu::EMPTY);
+            }
+            let TaskFactor::Square(lu) = self else {
+                unreachable!("set just above")
+            };
+            if lu.refactor(k, |i, j| cols[6 * j + rows[i]]) {
+                return;
             }
         }
         let (a, _) = packed_rows(jac, mask);
@@ -73,7 +80,7 @@ impl TaskFactor {
                     .expect("damped Gram matrix is positive definite"),
             )
         };
-        if k == n {
+        *self = if k == n {
             damped()
         } else if k < n {
             pad(a * a.transpose(), k)
@@ -83,7 +90,7 @@ impl TaskFactor {
             let g = pad(a.transpose() * a, n);
             g.cholesky()
                 .map_or_else(damped, |c| TaskFactor::LeastSquares(a, c))
-        }
+        };
     }
 
     fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
@@ -108,47 +115,58 @@ struct SquareLu {
 }
 
 impl SquareLu {
+    /// Storage before the first factorisation.
+    const EMPTY: SquareLu = SquareLu {
+        lu: [[0.0; 6]; 6],
+        perm: [0, 1, 2, 3, 4, 5],
+        k: 0,
+    };
+
     /// `None` if a pivot is exactly zero (A singular), as `nalgebra::LU::is_invertible`.
     #[cfg(test)]
     fn new(a: &Matrix6<f64>, k: usize) -> Option<Self> {
-        Self::from_entries(k, |i, j| a[(i, j)])
+        let mut lu = Self::EMPTY;
+        lu.refactor(k, |i, j| a[(i, j)]).then_some(lu)
     }
 
-    /// The factors of the k × k matrix with entries `entry(i, j)`; `None` if singular.
-    #[inline]
-    fn from_entries(k: usize, entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
+    /// Overwrites `self` with the factors of the k × k matrix with entries `entry(i, j)`;
+    /// false (and `self` undefined) if singular.
+    #[inline(always)]
+    fn refactor(&mut self, k: usize, entry: impl Fn(usize, usize) -> f64) -> bool {
         // One instance per block size: its loops are unrolled, its indices checked at compile time.
         match k {
-            6 => Self::factor::<6>(entry),
-            5 => Self::factor::<5>(entry),
-            4 => Self::factor::<4>(entry),
-            3 => Self::factor::<3>(entry),
-            2 => Self::factor::<2>(entry),
-            1 => Self::factor::<1>(entry),
-            _ => None,
+            6 => self.factor::<6>(entry),
+            5 => self.factor::<5>(entry),
+            4 => self.factor::<4>(entry),
+            3 => self.factor::<3>(entry),
+            2 => self.factor::<2>(entry),
+            1 => self.factor::<1>(entry),
+            _ => false,
         }
     }
 
     // Indices as in the algorithm's statement: rows r, c and columns j of one array.
     #[allow(clippy::needless_range_loop)]
-    #[inline]
-    fn factor<const K: usize>(entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
-        let mut lu = [[0.0; 6]; 6];
+    #[inline(always)]
+    fn factor<const K: usize>(&mut self, entry: impl Fn(usize, usize) -> f64) -> bool {
+        self.k = K;
+        let lu = &mut self.lu;
         for (i, row) in lu.iter_mut().enumerate().take(K) {
             for (j, x) in row.iter_mut().enumerate().take(K) {
                 *x = entry(i, j);
             }
         }
-        let mut perm = [0, 1, 2, 3, 4, 5];
+        let perm = &mut self.perm;
+        *perm = [0, 1, 2, 3, 4, 5];
         for c in 0..K {
-            let mut p = c;
+            let (mut p, mut largest) = (c, lu[c][c].abs());
             for r in 0..K {
-                if r > c && lu[r][c].abs() > lu[p][c].abs() {
-                    p = r;
+                if r > c && lu[r][c].abs() > largest {
+                    (p, largest) = (r, lu[r][c].abs());
                 }
             }
-            if lu[p][c] == 0.0 {
-                return None;
+            if largest == 0.0 {
+                return false;
             }
             if p != c {
                 // Entry by entry: a whole-row swap of a dynamic index is a call to memcpy.
@@ -175,7 +193,7 @@ impl SquareLu {
                 }
             }
         }
-        Some(SquareLu { lu, perm, k: K })
+        true
     }
 
     /// x with A x = b on the block (zero below it).
@@ -224,13 +242,30 @@ pub(crate) struct Task<'j> {
     /// The masked rows and their count.
     rows: ([usize; 6], usize),
     /// `None` for more than 6 joints (the allocating path).
-    factor: Option<TaskFactor>,
+    factor: Option<&'j TaskFactor>,
+}
+
+/// Where a task's factors are kept from sample to sample (written over by [`Task::new`]).
+pub(crate) struct TaskStorage(TaskFactor);
+
+impl Default for TaskStorage {
+    fn default() -> Self {
+        TaskStorage(TaskFactor::Square(SquareLu::EMPTY))
+    }
 }
 
 impl<'j> Task<'j> {
-    pub(crate) fn new(jac: &'j Matrix6xX<f64>, mask: &'j [bool; 6]) -> Self {
+    /// The task of `jac` on the rows of `mask`, its factors written into `storage`.
+    pub(crate) fn new(
+        jac: &'j Matrix6xX<f64>,
+        mask: &'j [bool; 6],
+        storage: &'j mut TaskStorage,
+    ) -> Self {
         let rows = masked_rows(mask);
-        let factor = (jac.ncols() <= 6).then(|| TaskFactor::new(jac, mask, rows));
+        let factor = (jac.ncols() <= 6).then(|| {
+            storage.0.refactor(jac, mask, rows);
+            &storage.0
+        });
         Task {
             jac,
             mask,
@@ -424,7 +459,7 @@ pub(crate) mod tests {
         let x_true = DVector::from_vec(vec![0.3, -1.0, 0.2, 0.5, -0.7, 1.2]);
         let rhs = Vector6::from_iterator((&j * &x_true).iter().copied());
         let mut x = DVector::zeros(6);
-        assert!(Task::new(&j, &[true; 6]).solve(&rhs, &mut x) < 1e-12);
+        assert!(Task::new(&j, &[true; 6], &mut TaskStorage::default()).solve(&rhs, &mut x) < 1e-12);
         assert!((x - x_true).norm() < 1e-12);
         // Four joints, four task rows: exact on the rows, residual = the other rows' misfit.
         let j4 = with_singular_values(&[3.0, 2.0, 0.5, 1.5], 0.3);
@@ -433,7 +468,7 @@ pub(crate) mod tests {
         rhs[3] += 0.01;
         let mask = [true, true, true, false, false, true];
         let mut x = DVector::zeros(4);
-        let residual = Task::new(&j4, &mask).solve(&rhs, &mut x);
+        let residual = Task::new(&j4, &mask, &mut TaskStorage::default()).solve(&rhs, &mut x);
         assert!((x - x_true).norm() < 1e-12);
         assert!((residual - 0.01).abs() < 1e-12);
     }
