@@ -334,15 +334,17 @@ fn solve_task_redundant(
 #[allow(clippy::needless_range_loop)]
 pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6<f64> {
     let n = jac.ncols().min(6);
-    let (a, _) = packed_rows(jac, &[true; 6]);
+    // J's first n columns, read in place.
+    let column = |i: usize| -> &[f64] { &jac.as_slice()[6 * i..6 * i + 6] };
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     // Jᵀ w and JᵀJ on the n columns only, then y = (JᵀJ)⁻¹ Jᵀ w on the stack.
     let mut jt_w = [0.0; 6];
     let mut gram = [[0.0; 6]; 6];
     for i in 0..n {
-        let ci = a.column(i);
-        jt_w[i] = ci.dot(w);
+        let ci = column(i);
+        jt_w[i] = dot(ci, w.as_slice());
         for j in 0..=i {
-            let g = ci.dot(&a.column(j));
+            let g = dot(ci, column(j));
             gram[i][j] = g;
             gram[j][i] = g;
         }
@@ -356,12 +358,20 @@ pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6
         _ => cholesky_solve::<6>(&gram, &jt_w),
     }
     .unwrap_or_else(|| {
+        let (a, _) = packed_rows(jac, &[true; 6]);
         a.transpose()
             .svd(true, true)
             .solve(w, 1e-12)
             .expect("SVD solves")
     });
-    w - a * y
+    // w − J y, J y accumulated column by column.
+    let mut jy = Vector6::zeros();
+    for (i, &yi) in y.iter().enumerate().take(n) {
+        for (s, &x) in jy.iter_mut().zip(column(i)) {
+            *s += x * yi;
+        }
+    }
+    w - jy
 }
 
 /// x with G x = b for the K × K top-left block of a symmetric `g`, by its Cholesky factor
