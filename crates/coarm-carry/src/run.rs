@@ -353,17 +353,20 @@ impl Work {
             0.0
         };
         let third = self.dt_before > 0.0;
-        // One pass over the joints (the terms in the same order as one vector update each).
-        for j in 0..self.q_guess.len() {
-            let (qdd, qdd_before) = (previous.qdd[j], self.qdd_before[j]);
-            let mut g = dt * previous.qd[j] + previous.q[j];
-            g += half_dt2 * qdd;
+        // One pass over the joints (the terms in the same order as one vector update each),
+        // on slices: no index checks.
+        let guess = (self.q_guess.as_mut_slice().iter_mut()).zip(self.qdd_before.as_mut_slice());
+        let (q, qd, qdd) = (&previous.q, &previous.qd, &previous.qdd);
+        let motion = q.as_slice().iter().zip(qd.as_slice()).zip(qdd.as_slice());
+        for ((g, qdd_before), ((&q, &qd), &qdd)) in guess.zip(motion) {
+            let mut x = dt * qd + q;
+            x += half_dt2 * qdd;
             if third {
-                g += c * qdd;
-                g += -c * qdd_before;
+                x += c * qdd;
+                x += -c * *qdd_before;
             }
-            self.q_guess[j] = g;
-            self.qdd_before[j] = qdd;
+            *g = x;
+            *qdd_before = qdd;
         }
         self.dt_before = dt;
     }
@@ -473,12 +476,17 @@ fn load_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: &Inputs) -> Result<
     let lever = out.grasp_pose.translation.vector - out.tool_pose.translation.vector;
     let unit_at_tool = stack(&x.unit.force, &(x.unit.moment + lever.cross(&x.unit.force)));
     // One pass over the joints: τ_own, τ_unit = column j of J · w_unit, τ.
-    for (j, column) in w.jac.column_iter().enumerate() {
-        let own = tau_own[j] + out.tau_drive[j];
-        let unit = column.dot(&unit_at_tool);
-        out.tau_own[j] = own;
-        out.tau_unit[j] = unit;
-        out.tau[j] = x.xi * unit + own;
+    let columns = w.jac.as_slice().chunks_exact(6);
+    let inputs = columns
+        .zip(tau_own.as_slice())
+        .zip(out.tau_drive.as_slice());
+    let outputs = (out.tau_own.as_mut_slice().iter_mut()).zip(out.tau_unit.as_mut_slice());
+    for (((column, &id), &drive), ((own, unit), tau)) in
+        inputs.zip(outputs.zip(out.tau.as_mut_slice()))
+    {
+        *own = id + drive;
+        *unit = Vector6::from_column_slice(column).dot(&unit_at_tool);
+        *tau = x.xi * *unit + *own;
     }
     out.wrench_world = Wrench::new(x.unit.force * x.xi, x.unit.moment * x.xi);
     out.structural = if rig.dof() < 6 {
