@@ -134,13 +134,13 @@ impl Data {
 
     /// World pose of a frame at the q of the last call that took a q (q = 0 for a fresh Data).
     pub fn frame_pose(&self, frame: FrameId) -> Result<Isometry3<f64>, RobotError> {
-        let at = self
-            .frames
-            .get(frame.0)
-            .ok_or_else(|| RobotError::UnknownFrame {
+        // The error is built only when it happens (it has drop glue).
+        let Some(at) = self.frames.get(frame.0) else {
+            return Err(RobotError::UnknownFrame {
                 id: frame.0,
                 count: self.frames.len(),
-            })?;
+            });
+        };
         let (r, p) = self.kin.place(at);
         Ok(to_isometry(&r, &p))
     }
