@@ -123,10 +123,22 @@ impl Rig {
         q: &mut DVector<f64>,
     ) -> Result<(usize, Isometry3<f64>), CarryError> {
         let target = grasp * self.tool_offset.inverse();
+        self.reach_tool(data, &target, q_start, t, q)
+    }
+
+    /// [`Rig::reach`] given the tool link's target pose (world) instead of the grasp's.
+    pub fn reach_tool(
+        &self,
+        data: &mut Data,
+        target: &Isometry3<f64>,
+        q_start: &[f64],
+        t: f64,
+        q: &mut DVector<f64>,
+    ) -> Result<(usize, Isometry3<f64>), CarryError> {
         let arm = || ArmRef::new(&self.name, &self.location);
         let iterations = self
             .ik
-            .solve_into(&self.model, data, &target, q_start, q.as_mut_slice())
+            .solve_into(&self.model, data, target, q_start, q.as_mut_slice())
             .map_err(|failure| CarryError::Unreachable {
                 arm: arm(),
                 t,

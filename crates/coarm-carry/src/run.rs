@@ -94,8 +94,8 @@ pub struct Run<'c> {
     scene: &'c Scene,
     rigs: &'c [Rig],
     grasps: Vec<Grasp>,
-    /// Per arm, grasp frame e_i in the object frame.
-    grasp_local: Vec<Isometry3<f64>>,
+    /// Per arm, the tool link's frame in the object frame when it holds grasp e_i.
+    tool_local: Vec<Isometry3<f64>>,
     xi: Vec<f64>,
     /// Per arm, the world-axes grasp wrench for ξ_i = 1.
     unit: Vec<Wrench>,
@@ -151,7 +151,9 @@ impl<'c> Run<'c> {
             scene,
             rigs,
             grasps: scene.grasps(),
-            grasp_local: scene.grasps().iter().map(grasp_in_object).collect(),
+            tool_local: (scene.grasps().iter().zip(rigs))
+                .map(|(g, r)| grasp_in_object(g) * r.tool_offset.inverse())
+                .collect(),
             xi: xi.to_vec(),
             unit: vec![Wrench::default(); m],
             work,
@@ -251,7 +253,7 @@ impl<'c> Run<'c> {
                 out,
                 Inputs {
                     state,
-                    grasp: &self.grasp_local[i],
+                    tool: &self.tool_local[i],
                     xi: self.xi[i],
                     unit: &self.unit[i],
                     gravity: &scene.gravity,
@@ -291,8 +293,8 @@ impl<'c> Run<'c> {
 
 struct Inputs<'a> {
     state: &'a ObjectState,
-    /// Grasp frame e_i in the object frame.
-    grasp: &'a Isometry3<f64>,
+    /// The tool link's frame in the object frame when it holds grasp e_i.
+    tool: &'a Isometry3<f64>,
     xi: f64,
     /// Full-load wrench at the grasp origin, world axes.
     unit: &'a Wrench,
@@ -323,7 +325,7 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
     }
     w.seed_given = false;
     w.t_prev = s.t;
-    reach_grasp(rig, w, out, &(s.pose() * x.grasp), s.t, x.first)?;
+    reach_grasp(rig, w, out, &(s.pose() * x.tool), s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;
     rig.model
         .frame_jacobian(&mut w.data, out.q.as_slice(), rig.tool, &mut w.jac)
@@ -372,18 +374,19 @@ impl Work {
     }
 }
 
-/// IK to the grasp pose from the work's seed: `out.q` and `out.tool_pose`. A failure
+/// IK to the tool pose `target` that holds the grasp, from the work's seed: `out.q` and
+/// `out.tool_pose`. A failure
 /// after the first sample is recorded in `out.ik_failure` and the carry goes on from the
 /// best configuration found.
 fn reach_grasp(
     rig: &Rig,
     w: &mut Work,
     out: &mut ArmSample,
-    grasp: &Isometry3<f64>,
+    target: &Isometry3<f64>,
     t: f64,
     first: bool,
 ) -> Result<(), CarryError> {
-    match rig.reach(&mut w.data, grasp, w.q_guess.as_slice(), t, &mut out.q) {
+    match rig.reach_tool(&mut w.data, target, w.q_guess.as_slice(), t, &mut out.q) {
         Ok((iterations, tool)) => {
             out.ik_iterations = iterations;
             out.ik_failure = None;
