@@ -82,9 +82,13 @@ struct Work {
     q_guess: DVector<f64>,
     /// Time of the previous sample.
     t_prev: f64,
-    /// q̈ of the sample before the previous one, and the step between them: q⃛ ≈ Δq̈/Δt.
+    /// q̈ of the sample before the previous one, and the step between them.
     qdd_before: DVector<f64>,
     dt_before: f64,
+    /// The divided difference of q̈ over the step before that one, (q̈₋₁ − q̈₋₂) / h₂,
+    /// and that step h₂.
+    dqdd_before: DVector<f64>,
+    dt_before2: f64,
     /// The seed was given for the next step ([`Run::start_next_from`]): no prediction.
     seed_given: bool,
 }
@@ -144,6 +148,8 @@ impl<'c> Run<'c> {
                 t_prev: f64::NAN,
                 qdd_before: DVector::zeros(r.dof()),
                 dt_before: f64::NAN,
+                dqdd_before: DVector::zeros(r.dof()),
+                dt_before2: f64::NAN,
                 seed_given: false,
             })
             .collect();
@@ -343,33 +349,49 @@ pub(crate) fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryErro
 }
 
 impl Work {
-    /// The IK seed at time `t`: Taylor prediction from the previous sample,
-    /// q + q̇ Δt + ½ q̈ Δt² + ⅙ q⃛ Δt³, q⃛ from the last two q̈ (left out until there are two).
+    /// The IK seed at time `t`: q advanced from the previous sample by its q̇ and by q̈
+    /// extrapolated through the last three samples' q̈ (Newton's divided differences):
+    /// q̈(s) ≈ q̈ + d₁ s + d₂ s (s + h₁), integrated twice over the step Δt,
+    /// q + q̇ Δt + ½ q̈ Δt² + d₁ Δt³/6 + d₂ (Δt⁴/12 + h₁ Δt³/6), with h₁, h₂ the last two
+    /// steps, d₁ = (q̈ − q̈₋₁)/h₁ and d₂ = (d₁ − (q̈₋₁ − q̈₋₂)/h₂)/(h₁ + h₂). A difference
+    /// is left out until its samples exist.
     fn advance_seed(&mut self, t: f64, previous: &ArmSample) {
         let dt = t - self.t_prev;
         let half_dt2 = 0.5 * dt * dt;
-        // q⃛ Δt³/6 as c (q̈ − q̈_before), added term by term; c = 0 until there are two q̈.
-        let c = if self.dt_before > 0.0 {
-            dt * dt * dt / (6.0 * self.dt_before)
+        let (h1, h2) = (self.dt_before, self.dt_before2);
+        let first = h1 > 0.0;
+        let second = first && h2 > 0.0;
+        let (inv_h1, c1) = if first {
+            (1.0 / h1, dt * dt * dt / 6.0)
         } else {
-            0.0
+            (0.0, 0.0)
         };
-        let third = self.dt_before > 0.0;
-        // One pass over the joints (the terms in the same order as one vector update each),
-        // on slices: no index checks.
-        let guess = (self.q_guess.as_mut_slice().iter_mut()).zip(self.qdd_before.as_mut_slice());
+        let (inv_h12, c2) = if second {
+            (1.0 / (h1 + h2), dt * dt * dt * (dt / 12.0 + h1 / 6.0))
+        } else {
+            (0.0, 0.0)
+        };
+        // One pass over the joints, on slices: no index checks.
+        let history =
+            (self.qdd_before.as_mut_slice().iter_mut()).zip(self.dqdd_before.as_mut_slice());
+        let guess = self.q_guess.as_mut_slice().iter_mut().zip(history);
         let (q, qd, qdd) = (&previous.q, &previous.qd, &previous.qdd);
         let motion = q.as_slice().iter().zip(qd.as_slice()).zip(qdd.as_slice());
-        for ((g, qdd_before), ((&q, &qd), &qdd)) in guess.zip(motion) {
+        for ((g, (qdd_before, dqdd_before)), ((&q, &qd), &qdd)) in guess.zip(motion) {
             let mut x = dt * qd + q;
             x += half_dt2 * qdd;
-            if third {
-                x += c * qdd;
-                x += -c * *qdd_before;
+            if first {
+                let d1 = (qdd - *qdd_before) * inv_h1;
+                x += c1 * d1;
+                if second {
+                    x += c2 * ((d1 - *dqdd_before) * inv_h12);
+                }
+                *dqdd_before = d1;
             }
             *g = x;
             *qdd_before = qdd;
         }
+        self.dt_before2 = if first { h1 } else { f64::NAN };
         self.dt_before = dt;
     }
 }
