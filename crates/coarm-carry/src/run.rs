@@ -2,7 +2,7 @@
 //! pose, twist and acceleration → IK (warm-started) → q̇, q̈ from J and J̇q̇ →
 //! τ = ID + drive + Jᵀw (drive: armature, viscous and Coulomb friction of the joints' motors).
 
-use crate::task::{Task, smallest_singular_value, structural_part};
+use crate::task::{Task, TaskStorage, smallest_singular_value, structural_part};
 use crate::{ArmRef, CarryError, Rig};
 use coarm_robot::{Data, IkFailureKind};
 use coarm_scene::{ObjectState, Scene};
@@ -76,13 +76,19 @@ pub struct Sample {
 struct Work {
     data: Data,
     jac: Matrix6xX<f64>,
+    /// The factors of the task J q̇ = V, q̈ from one sample to the next.
+    task: TaskStorage,
     /// IK seed: the previous sample's q, advanced by its q̇ and q̈ to this sample's time.
     q_guess: DVector<f64>,
     /// Time of the previous sample.
     t_prev: f64,
-    /// q̈ of the sample before the previous one, and the step between them: q⃛ ≈ Δq̈/Δt.
+    /// q̈ of the sample before the previous one, and the step between them.
     qdd_before: DVector<f64>,
     dt_before: f64,
+    /// The divided difference of q̈ over the step before that one, (q̈₋₁ − q̈₋₂) / h₂,
+    /// and that step h₂.
+    dqdd_before: DVector<f64>,
+    dt_before2: f64,
     /// The seed was given for the next step ([`Run::start_next_from`]): no prediction.
     seed_given: bool,
 }
@@ -92,8 +98,8 @@ pub struct Run<'c> {
     scene: &'c Scene,
     rigs: &'c [Rig],
     grasps: Vec<Grasp>,
-    /// Per arm, grasp frame e_i in the object frame.
-    grasp_local: Vec<Isometry3<f64>>,
+    /// Per arm, the tool link's frame in the object frame when it holds grasp e_i.
+    tool_local: Vec<Isometry3<f64>>,
     xi: Vec<f64>,
     /// Per arm, the world-axes grasp wrench for ξ_i = 1.
     unit: Vec<Wrench>,
@@ -140,10 +146,13 @@ impl<'c> Run<'c> {
             .map(|r| Work {
                 data: r.model.new_data(),
                 jac: Matrix6xX::zeros(r.dof()),
+                task: TaskStorage::default(),
                 q_guess: r.q0.clone(),
                 t_prev: f64::NAN,
                 qdd_before: DVector::zeros(r.dof()),
                 dt_before: f64::NAN,
+                dqdd_before: DVector::zeros(r.dof()),
+                dt_before2: f64::NAN,
                 seed_given: false,
             })
             .collect();
@@ -151,7 +160,9 @@ impl<'c> Run<'c> {
             scene,
             rigs,
             grasps: scene.grasps(),
-            grasp_local: scene.grasps().iter().map(grasp_in_object).collect(),
+            tool_local: (scene.grasps().iter().zip(rigs))
+                .map(|(g, r)| grasp_in_object(g) * r.tool_offset.inverse())
+                .collect(),
             xi: xi.to_vec(),
             unit: vec![Wrench::default(); m],
             work,
@@ -225,7 +236,7 @@ impl<'c> Run<'c> {
                 out,
                 Inputs {
                     state,
-                    grasp: &self.grasp_local[i],
+                    tool: &self.tool_local[i],
                     xi: self.xi[i],
                     unit: &self.unit[i],
                     gravity: &self.scene.gravity,
@@ -270,7 +281,7 @@ impl<'c> Run<'c> {
                 out,
                 &Inputs {
                     state,
-                    grasp: &self.grasp_local[i],
+                    tool: &self.tool_local[i],
                     xi: self.xi[i],
                     unit: &self.unit[i],
                     gravity: &self.scene.gravity,
@@ -343,8 +354,8 @@ impl<'c> Run<'c> {
 
 struct Inputs<'a> {
     state: &'a ObjectState,
-    /// Grasp frame e_i in the object frame.
-    grasp: &'a Isometry3<f64>,
+    /// The tool link's frame in the object frame when it holds grasp e_i.
+    tool: &'a Isometry3<f64>,
     xi: f64,
     /// Full-load wrench at the grasp origin, world axes.
     unit: &'a Wrench,
@@ -375,7 +386,7 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
     }
     w.seed_given = false;
     w.t_prev = s.t;
-    reach_grasp(rig, w, out, &(s.pose() * x.grasp), s.t, x.first)?;
+    reach_grasp(rig, w, out, &(s.pose() * x.tool), s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;
     rig.model
         .frame_jacobian(&mut w.data, out.q.as_slice(), rig.tool, &mut w.jac)
@@ -393,46 +404,66 @@ pub(crate) fn evaluation(rig: &Rig, error: coarm_robot::RobotError) -> CarryErro
 }
 
 impl Work {
-    /// The IK seed at time `t`: Taylor prediction from the previous sample,
-    /// q + q̇ Δt + ½ q̈ Δt² + ⅙ q⃛ Δt³, q⃛ from the last two q̈ (left out until there are two).
+    /// The IK seed at time `t`: q advanced from the previous sample by its q̇ and by q̈
+    /// extrapolated through the last three samples' q̈ (Newton's divided differences):
+    /// q̈(s) ≈ q̈ + d₁ s + d₂ s (s + h₁), integrated twice over the step Δt,
+    /// q + q̇ Δt + ½ q̈ Δt² + d₁ Δt³/6 + d₂ (Δt⁴/12 + h₁ Δt³/6), with h₁, h₂ the last two
+    /// steps, d₁ = (q̈ − q̈₋₁)/h₁ and d₂ = (d₁ − (q̈₋₁ − q̈₋₂)/h₂)/(h₁ + h₂). A difference
+    /// is left out until its samples exist.
     fn advance_seed(&mut self, t: f64, previous: &ArmSample) {
         let dt = t - self.t_prev;
         let half_dt2 = 0.5 * dt * dt;
-        // q⃛ Δt³/6 as c (q̈ − q̈_before), added term by term; c = 0 until there are two q̈.
-        let c = if self.dt_before > 0.0 {
-            dt * dt * dt / (6.0 * self.dt_before)
+        let (h1, h2) = (self.dt_before, self.dt_before2);
+        let first = h1 > 0.0;
+        let second = first && h2 > 0.0;
+        let (inv_h1, c1) = if first {
+            (1.0 / h1, dt * dt * dt / 6.0)
         } else {
-            0.0
+            (0.0, 0.0)
         };
-        let third = self.dt_before > 0.0;
-        // One pass over the joints (the terms in the same order as one vector update each).
-        for j in 0..self.q_guess.len() {
-            let (qdd, qdd_before) = (previous.qdd[j], self.qdd_before[j]);
-            let mut g = dt * previous.qd[j] + previous.q[j];
-            g += half_dt2 * qdd;
-            if third {
-                g += c * qdd;
-                g += -c * qdd_before;
+        let (inv_h12, c2) = if second {
+            (1.0 / (h1 + h2), dt * dt * dt * (dt / 12.0 + h1 / 6.0))
+        } else {
+            (0.0, 0.0)
+        };
+        // One pass over the joints, on slices: no index checks.
+        let history =
+            (self.qdd_before.as_mut_slice().iter_mut()).zip(self.dqdd_before.as_mut_slice());
+        let guess = self.q_guess.as_mut_slice().iter_mut().zip(history);
+        let (q, qd, qdd) = (&previous.q, &previous.qd, &previous.qdd);
+        let motion = q.as_slice().iter().zip(qd.as_slice()).zip(qdd.as_slice());
+        for ((g, (qdd_before, dqdd_before)), ((&q, &qd), &qdd)) in guess.zip(motion) {
+            let mut x = dt * qd + q;
+            x += half_dt2 * qdd;
+            if first {
+                let d1 = (qdd - *qdd_before) * inv_h1;
+                x += c1 * d1;
+                if second {
+                    x += c2 * ((d1 - *dqdd_before) * inv_h12);
+                }
+                *dqdd_before = d1;
             }
-            self.q_guess[j] = g;
-            self.qdd_before[j] = qdd;
+            *g = x;
+            *qdd_before = qdd;
         }
+        self.dt_before2 = if first { h1 } else { f64::NAN };
         self.dt_before = dt;
     }
 }
 
-/// IK to the grasp pose from the work's seed: `out.q` and `out.tool_pose`. A failure
+/// IK to the tool pose `target` that holds the grasp, from the work's seed: `out.q` and
+/// `out.tool_pose`. A failure
 /// after the first sample is recorded in `out.ik_failure` and the carry goes on from the
 /// best configuration found.
 fn reach_grasp(
     rig: &Rig,
     w: &mut Work,
     out: &mut ArmSample,
-    grasp: &Isometry3<f64>,
+    target: &Isometry3<f64>,
     t: f64,
     first: bool,
 ) -> Result<(), CarryError> {
-    match rig.reach(&mut w.data, grasp, w.q_guess.as_slice(), t, &mut out.q) {
+    match rig.reach_tool(&mut w.data, target, w.q_guess.as_slice(), t, &mut out.q) {
         Ok((iterations, tool)) => {
             out.ik_iterations = iterations;
             out.ik_failure = None;
@@ -477,7 +508,7 @@ fn follow_grasp(
         what,
         residual,
     };
-    let task = Task::new(&w.jac, &rig.ik.options().mask);
+    let task = Task::new(&w.jac, &rig.ik.options().mask, &mut w.task);
     let residual = task.solve(&twist, &mut out.qd);
     if residual > MOTION_TOLERANCE * (1.0 + twist.norm()) && out.ik_failure.is_none() {
         return Err(cannot(
@@ -525,12 +556,17 @@ fn load_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: &Inputs) -> Result<
     let lever = out.grasp_pose.translation.vector - out.tool_pose.translation.vector;
     let unit_at_tool = stack(&x.unit.force, &(x.unit.moment + lever.cross(&x.unit.force)));
     // One pass over the joints: τ_own, τ_unit = column j of J · w_unit, τ.
-    for (j, column) in w.jac.column_iter().enumerate() {
-        let own = tau_own[j] + out.tau_drive[j];
-        let unit = column.dot(&unit_at_tool);
-        out.tau_own[j] = own;
-        out.tau_unit[j] = unit;
-        out.tau[j] = x.xi * unit + own;
+    let columns = w.jac.as_slice().chunks_exact(6);
+    let inputs = columns
+        .zip(tau_own.as_slice())
+        .zip(out.tau_drive.as_slice());
+    let outputs = (out.tau_own.as_mut_slice().iter_mut()).zip(out.tau_unit.as_mut_slice());
+    for (((column, &id), &drive), ((own, unit), tau)) in
+        inputs.zip(outputs.zip(out.tau.as_mut_slice()))
+    {
+        *own = id + drive;
+        *unit = Vector6::from_column_slice(column).dot(&unit_at_tool);
+        *tau = x.xi * *unit + *own;
     }
     out.wrench_world = Wrench::new(x.unit.force * x.xi, x.unit.moment * x.xi);
     out.structural = if rig.dof() < 6 {
