@@ -6,7 +6,7 @@ use crate::task::{Task, TaskStorage, smallest_singular_value, structural_part};
 use crate::{ArmRef, CarryError, Rig};
 use coarm_robot::{Data, IkFailureKind};
 use coarm_scene::{ObjectState, Scene};
-use coarm_stick::{ArmWrench, Grasp, Wrench, allocate_into};
+use coarm_stick::{Grasp, Wrench, unit_totals_into};
 use nalgebra::{DVector, Isometry3, Matrix6xX, Translation3, Vector3, Vector6};
 
 /// Relative residual of J q̇ = V (and of the acceleration) above which an arm cannot follow.
@@ -66,9 +66,7 @@ pub struct IkIssue {
 pub struct Sample {
     /// The object's state.
     pub object: ObjectState,
-    /// The allocation of Eqs. (4)–(6) with the run's ξ.
-    pub allocation: Vec<ArmWrench>,
-    /// One per arm, scene order.
+    /// One per arm, scene order (each with its grasp wrench of Eqs. (4)–(6)).
     pub arms: Vec<ArmSample>,
 }
 
@@ -172,7 +170,6 @@ impl<'c> Run<'c> {
                     .trajectory
                     .state_at(scene.trajectory.start())
                     .expect("start"),
-                allocation: vec![ArmWrench::default(); m],
                 arms,
             },
             first: true,
@@ -227,7 +224,7 @@ impl<'c> Run<'c> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn step(&mut self, state: &ObjectState) -> Result<&Sample, CarryError> {
-        self.allocate(state, false)?;
+        self.allocate(state)?;
         for (i, rig) in self.rigs.iter().enumerate() {
             let out = &mut self.sample.arms[i];
             evaluate_arm(
@@ -265,8 +262,9 @@ impl<'c> Run<'c> {
         if self.first || state.position != last.position || state.orientation != last.orientation {
             return Err(CarryError::NotAtLastPose { t: state.t });
         }
-        self.allocate(state, true)?;
-        let (sample, again) = (&self.sample, self.again.as_mut().expect("allocated"));
+        self.allocate(state)?;
+        let again = self.again.get_or_insert_with(|| self.sample.clone());
+        let sample = &self.sample;
         for (i, rig) in self.rigs.iter().enumerate() {
             let (out, at) = (&mut again.arms[i], &sample.arms[i]);
             out.q.copy_from(&at.q);
@@ -294,37 +292,13 @@ impl<'c> Run<'c> {
         Ok(again)
     }
 
-    /// The allocation of Eqs. (4)–(6) at `state` into the last step's sample (`again`:
-    /// into [`Run::restep`]'s), and every arm's full-load wrench.
-    fn allocate(&mut self, state: &ObjectState, again: bool) -> Result<(), CarryError> {
+    /// Every arm's wrench of Eqs. (3)–(6) at `state` with a whole share ξ_i = 1 (world
+    /// axes, about its grasp origin): arm i's wrench is ξ_i times it (Eq. (3) is linear
+    /// in ξ_i), and τ is affine in ξ_i through it.
+    fn allocate(&mut self, state: &ObjectState) -> Result<(), CarryError> {
         let scene = self.scene;
-        let motion = state.motion();
-        let sample = if again {
-            self.again.get_or_insert_with(|| self.sample.clone())
-        } else {
-            &mut self.sample
-        };
-        allocate_into(
-            &scene.object,
-            &self.grasps,
-            &self.xi,
-            &motion,
-            &scene.gravity,
-            &mut sample.allocation,
-        )?;
-        // Arm i's wrench is ξ_i times its full-load wrench (Eq. (3) is linear in ξ_i);
-        // an arm with ξ_i = 0 gets its own single-stick allocation with ξ = 1.
-        for (i, (unit, arm)) in self.unit.iter_mut().zip(&sample.allocation).enumerate() {
-            if self.xi[i] > 0.0 {
-                let w = &arm.world.total;
-                *unit = Wrench::new(w.force / self.xi[i], w.moment / self.xi[i]);
-            } else {
-                let mut one = [ArmWrench::default()];
-                let (grasp, g) = (&self.grasps[i..=i], &scene.gravity);
-                allocate_into(&scene.object, grasp, &[1.0], &motion, g, &mut one)?;
-                *unit = one[0].world.total;
-            }
-        }
+        let (object, g) = (&scene.object, &scene.gravity);
+        unit_totals_into(object, &self.grasps, &state.motion(), g, &mut self.unit)?;
         Ok(())
     }
 

@@ -131,7 +131,9 @@ impl Model {
         check_len("qd", qd, self.dof())?;
         check_len("qdd", qdd, self.dof())?;
         check_len("drive torques", out.as_slice(), self.dof())?;
-        for (((o, d), &v), &a) in out.iter_mut().zip(&self.drives).zip(qd).zip(qdd) {
+        // On slices: a DVector's own iterator is a strided one.
+        let out = out.as_mut_slice().iter_mut();
+        for (((o, d), &v), &a) in out.zip(&self.drives).zip(qd).zip(qdd) {
             *o = d.torque(v, a);
         }
         Ok(())

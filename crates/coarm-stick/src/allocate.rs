@@ -30,11 +30,8 @@ impl WrenchParts {
 
     /// All three wrenches expressed in other axes.
     pub fn rotated(&self, r: &Rotation3<f64>) -> Self {
-        Self {
-            static_part: self.static_part.rotated(r),
-            dynamic_part: self.dynamic_part.rotated(r),
-            total: self.total.rotated(r),
-        }
+        // The total rotated is the sum of the parts rotated (a rotation is linear).
+        Self::new(self.static_part.rotated(r), self.dynamic_part.rotated(r))
     }
 }
 
@@ -74,13 +71,16 @@ impl ObjectFrameMotion {
     ) -> Result<Self, StickError> {
         motion.check()?;
         check_finite(gravity_world.iter(), "gravity")?;
-        let q = &motion.orientation;
+        // World → object axes by the rotation matrix's transpose (one matrix product per
+        // vector, cheaper than a quaternion rotation each).
+        let to_world = motion.orientation.to_rotation_matrix();
+        let to_object = |v: &Vector3<f64>| to_world.inverse_transform_vector(v);
         Ok(Self {
-            to_world: q.to_rotation_matrix(),
-            linear_acceleration: q.inverse_transform_vector(&motion.linear_acceleration),
-            angular_velocity: q.inverse_transform_vector(&motion.angular_velocity),
-            angular_acceleration: q.inverse_transform_vector(&motion.angular_acceleration),
-            gravity: q.inverse_transform_vector(gravity_world),
+            to_world,
+            linear_acceleration: to_object(&motion.linear_acceleration),
+            angular_velocity: to_object(&motion.angular_velocity),
+            angular_acceleration: to_object(&motion.angular_acceleration),
+            gravity: to_object(gravity_world),
         })
     }
 }
@@ -131,6 +131,28 @@ pub(crate) fn check_count(
             what,
         })
     }
+}
+
+/// Eqs. (3)–(6) with a whole share ξ_i = 1 at every grasp: each arm's total wrench,
+/// world axes, about its grasp origin, into `out`. Eq. (3) is linear in ξ_i, so arm i's
+/// wrench under shares ξ is ξ_i times its entry; a pipeline that needs only the world
+/// totals (and every arm's wrench per unit share) skips the parts and the other axes of
+/// [`allocate_into`].
+///
+/// Errors: `out` not one per grasp, a motion or gravity that is not finite.
+pub fn unit_totals_into(
+    object: &RigidObject,
+    grasps: &[Grasp],
+    motion: &ObjectMotion,
+    gravity_world: &Vector3<f64>,
+    out: &mut [Wrench],
+) -> Result<(), StickError> {
+    check_count(grasps, out.len(), "output slots")?;
+    let m = ObjectFrameMotion::new(motion, gravity_world)?;
+    for (slot, grasp) in out.iter_mut().zip(grasps) {
+        *slot = arm_parts(object, grasp, 1.0, &m).total.rotated(&m.to_world);
+    }
+    Ok(())
 }
 
 /// Eqs. (3)–(6): the wrench each arm must apply, one per grasp; see [`allocate_into`].

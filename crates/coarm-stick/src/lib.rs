@@ -36,7 +36,7 @@ mod motion;
 mod object;
 mod wrench;
 
-pub use allocate::{ArmWrench, WrenchParts, allocate, allocate_into};
+pub use allocate::{ArmWrench, WrenchParts, allocate, allocate_into, unit_totals_into};
 pub use allocators::{
     Allocator, ErhartHirche, ErhartHircheInternal, MoorePenrose, StickAsGeneralisedInverse,
     VirtualStick, WalkerNonSqueezing, erhart_hirche_internal, standard_allocators,

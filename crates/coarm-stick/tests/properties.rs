@@ -2,7 +2,9 @@
 
 mod common;
 
-use coarm_stick::{ArmWrench, ObjectMotion, Wrench, allocate, allocate_into, internal_force};
+use coarm_stick::{
+    ArmWrench, ObjectMotion, Wrench, allocate, allocate_into, internal_force, unit_totals_into,
+};
 use common::{arms, close, gravity, motion, object, orientation};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -173,6 +175,24 @@ proptest! {
         let expected_moment = 0.5 * s * (l0.cross(&u).norm() + l1.cross(&u).norm());
         prop_assert!((internal.moment - expected_moment).abs() <= 1e-12 * scale * 2.0,
             "{} vs {expected_moment}", internal.moment);
+    }
+
+    /// The whole-share totals scaled by the shares are the allocation's world totals
+    /// (Eq. (3) is linear in ξ_i), and with them the arms satisfy Newton–Euler (the
+    /// test above applies to the allocation they reproduce).
+    #[test]
+    fn unit_totals_times_the_shares_are_the_world_totals(
+        object in object(), (grasps, xi) in arms(1..=6), motion in motion(), g in gravity(),
+    ) {
+        let out = allocate(&object, &grasps, &xi, &motion, &g).unwrap();
+        let mut unit = vec![Wrench::default(); grasps.len()];
+        unit_totals_into(&object, &grasps, &motion, &g, &mut unit).unwrap();
+        for ((o, u), x) in out.iter().zip(&unit).zip(&xi) {
+            let (f, n) = (&o.world.total.force, &o.world.total.moment);
+            let scale = 1.0 + u.force.norm() + u.moment.norm();
+            prop_assert!(close(f, &(u.force * *x), 1e-12, scale), "{f} vs {}", u.force * *x);
+            prop_assert!(close(n, &(u.moment * *x), 1e-12, scale), "{n} vs {}", u.moment * *x);
+        }
     }
 
     /// `allocate_into` writes what `allocate` returns, into a reused buffer.
