@@ -1157,3 +1157,40 @@ fn a_mesh_found_on_the_package_path_is_published_as_its_absolute_file_url() {
     );
     assert!(!urdf.data.contains(FOREARM_MESH_URL));
 }
+
+/// A viewer that hangs up at once, again and again: `log --live` reports the severed
+/// stream and exits 2 every time. (Ended by SIGPIPE instead, it would exit silently
+/// with no message: a vectored write to the closed socket raises the signal, which the
+/// other commands leave at its default action for `| head`.)
+#[cfg(feature = "rerun")]
+#[test]
+fn a_viewer_that_hangs_up_is_reported_not_a_signal_that_ends_coarm() {
+    use std::io::Read;
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    std::thread::spawn(move || {
+        for mut conn in listener.incoming().map_while(Result::ok) {
+            let mut preface = [0u8; 24];
+            let _ = conn.read(&mut preface);
+        }
+    });
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    for run in 0..6 {
+        let out = coarm(&[
+            "log",
+            &scene("wang1997_board"),
+            "--live",
+            &url,
+            "--dt",
+            "0.1",
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "run {run}: {:?}, {err}",
+            out.status
+        );
+        assert!(err.contains("Rerun"), "run {run}: {err}");
+    }
+}

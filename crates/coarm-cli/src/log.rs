@@ -50,6 +50,13 @@ pub struct Args {
     moment_scale: f64,
 }
 
+impl Args {
+    /// Whether the carry is streamed to a viewer over the network (`--live`).
+    pub fn streams_live(&self) -> bool {
+        self.live.is_some()
+    }
+}
+
 /// Runs `coarm log`: 0 written, 2 bad input (nothing written), 130 interrupted (nothing written).
 pub fn run(args: &Args) -> Result<ExitCode, InputError> {
     for (name, v) in [

@@ -171,19 +171,25 @@ pub fn scene_xi(scene: &Scene) -> Result<Vec<f64>, InputError> {
 
 /// Rust ignores SIGPIPE, so printing into a closed pipe (`coarm check --json | head`)
 /// would panic; with the default action the process ends quietly, as Unix tools do.
-fn default_sigpipe() {
+/// Not for a command that streams to a network peer (`log --live`): a viewer that goes
+/// away must be an error it reports and outlives, not a signal that ends it (a vectored
+/// write to a closed socket raises SIGPIPE).
+fn default_sigpipe(command: &Command) {
+    if matches!(command, Command::Log(args) if args.streams_live()) {
+        return;
+    }
     #[cfg(unix)]
-    // SAFETY: called first thing in `main`, before any other thread exists; SIG_DFL is
-    // a valid disposition for SIGPIPE.
+    // SAFETY: called in `main` right after parsing, before any other thread exists;
+    // SIG_DFL is a valid disposition for SIGPIPE.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 
 fn main() -> ExitCode {
-    default_sigpipe();
     ui::apply_color_before_parsing(std::env::args_os());
     let cli = Cli::parse();
+    default_sigpipe(&cli.command);
     ui::apply(&cli.global);
     let result = match cli.command {
         Command::Validate { scene, watch } => {
