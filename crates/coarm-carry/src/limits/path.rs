@@ -208,8 +208,8 @@ pub fn sample_leg(
         {
             return Err(PathIssue::Stops { s });
         }
-        // The IK seed of the next point is then q + q′Δs + ½q″Δs² (and the third-order
-        // term); the two states at rest on the path re-use this step's pose.
+        // The IK seed of the next point is then predicted from this step's q, q′ and q″
+        // (q̇ and q̈ at ṡ = 1); the two states at rest on the path re-use its pose.
         let sample = run.step(&moving)?;
         if let Some(arm) = sample
             .arms
@@ -223,16 +223,13 @@ pub fn sample_leg(
                 s,
             });
         }
-        let q: Vec<Vec<f64>> = sample
-            .arms
-            .iter()
-            .map(|a| a.q.as_slice().to_vec())
-            .collect();
         let b = rigid(sample, xi);
         let c = rigid(run.restep(&leg.state(s, 0.0, 0.0))?, xi);
         let a = rigid(run.restep(&leg.state(s, 0.0, 1.0))?, xi);
+        // The step's own sample stays the run's last one through the re-evaluations.
+        let moved = run.last_sample();
         for (i, rig) in rigs.iter().enumerate() {
-            let out = &mut arms[i];
+            let (out, q) = (&mut arms[i], &moved.arms[i].q);
             for (j, drive) in rig.model.drives().iter().enumerate() {
                 let (dq, ddq) = (a[i].qdd[j], b[i].qdd[j]);
                 out.a.push(a[i].tau[j] - c[i].tau[j] + drive.armature * dq);
@@ -247,7 +244,7 @@ pub fn sample_leg(
                 out.viscous.push(drive.damping * dq);
                 out.dq.push(dq);
                 out.ddq.push(ddq);
-                out.q.push(q[i][j]);
+                out.q.push(q[j]);
             }
         }
     }
