@@ -128,12 +128,12 @@ waypoints = [
     Scene::from_toml(&text, Path::new("tiago_hold.toml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
-#[test]
-fn a_locked_torso_lift_holds_the_weight_of_both_arms_and_the_box() {
-    let scene = scene(true);
-    let rigs = coarm_carry::rigs(&scene).unwrap();
+/// Checks the hold of `scene` and the torso lift's entry: it carries both arms, is held
+/// at 0.2 m and holds the weight above it, g·(m_above + M); returns the report.
+fn lift_holds_the_weight(scene: &Scene) -> coarm_carry::check::Report {
+    let rigs = coarm_carry::rigs(scene).unwrap();
     let report = check(
-        &scene,
+        scene,
         &rigs,
         &[0.5, 0.5],
         0.1,
@@ -155,7 +155,14 @@ fn a_locked_torso_lift_holds_the_weight_of_both_arms_and_the_box() {
         (held - weight).abs() < 1e-9 * weight,
         "lift holds {held} N, weight above it {weight} N"
     );
-    assert_eq!(lift.effort_limit, Some(2000.0));
+    report
+}
+
+#[test]
+fn a_locked_torso_lift_holds_the_weight_of_both_arms_and_the_box() {
+    let report = lift_holds_the_weight(&scene(true));
+    let lift = report.held.iter().find(|h| h.name == "torso_lift_joint");
+    assert_eq!(lift.unwrap().effort_limit, Some(2000.0));
     // Only joints on the arms' paths are listed: not the wheels, head or fingers.
     assert_eq!(report.held.len(), 1, "{:?}", report.held);
 }
@@ -170,29 +177,7 @@ fn a_lift_above_the_arms_roots_holds_the_same_weight() {
         rigs.iter().all(|r| r.dof() == 7),
         "the lift is outside the chains"
     );
-    let report = check(
-        &scene,
-        &rigs,
-        &[0.5, 0.5],
-        0.1,
-        &PackagePath::default(),
-        |_, _| (),
-    )
-    .unwrap();
-    assert!(report.held_notes.is_empty(), "{:?}", report.held_notes);
-    let lift = report
-        .held
-        .iter()
-        .find(|h| h.name == "torso_lift_joint")
-        .unwrap_or_else(|| panic!("torso lift not listed: {:?}", report.held));
-    assert_eq!(lift.arms, ["left", "right"]);
-    assert_eq!(lift.value, 0.2);
-    let weight = G * (subtree_mass(&tiago(), "torso_lift_link") + BOX_MASS);
-    let held = lift.torque.finite().unwrap();
-    assert!(
-        (held - weight).abs() < 1e-9 * weight,
-        "lift holds {held} N, weight above it {weight} N"
-    );
+    lift_holds_the_weight(&scene);
 }
 
 #[test]
