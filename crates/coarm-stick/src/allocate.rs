@@ -133,10 +133,10 @@ pub(crate) fn check_count(
     }
 }
 
-/// Eqs. (3)–(6) with a whole share ξ_i = 1 at every grasp: each arm's total wrench,
-/// world axes, about its grasp origin, into `out`. Eq. (3) is linear in ξ_i, so arm i's
-/// wrench under shares ξ is ξ_i times its entry; a pipeline that needs only the world
-/// totals (and every arm's wrench per unit share) skips the parts and the other axes of
+/// Eqs. (3)–(6) with a whole share ξ_i = 1 at every grasp: the total wrench each arm
+/// applies to the object, world axes, moment about its grasp origin, into `out`. Eq. (3)
+/// is linear in ξ_i, so arm i's wrench under shares ξ is ξ_i times its entry; a pipeline
+/// that needs only the world totals skips the parts and the other axes of
 /// [`allocate_into`].
 ///
 /// Errors: `out` not one per grasp, a motion or gravity that is not finite.
