@@ -3,7 +3,7 @@
 use crate::{ArmRef, CarryError};
 use coarm_robot::{ChainSpec, Data, Drive, FrameId, IkOptions, IkSolver, Model, RobotError};
 use coarm_scene::{Arm, ArmRobot, Location};
-use nalgebra::{DVector, Isometry3};
+use nalgebra::{DVector, Isometry3, Vector3};
 
 /// Largest orientation error (rad) of a tool that is said to hold its grasp.
 pub const ORIENTATION_TOLERANCE: f64 = 1e-6;
@@ -25,6 +25,9 @@ pub struct Rig {
     /// The IK of the tool frame: the full pose for 6 joints or more; position and yaw (the
     /// four task rows of a SCARA) for fewer. Closed form where the chain has one.
     pub ik: IkSolver,
+    /// Where the last three joint axes meet, in the tool link's frame, for a six-joint arm
+    /// with a spherical wrist ([`Model::wrist_centre`]): its task is solved there.
+    pub wrist_centre: Option<Vector3<f64>>,
     /// IK starting point of the first sample: the scene's `q0`, or each joint at the
     /// middle of its range (0 where a joint has no range).
     pub q0: DVector<f64>,
@@ -98,6 +101,7 @@ impl Rig {
             IkOptions::position_and_yaw()
         };
         let ik = model.ik_solver(tool, &options).map_err(robot_error)?;
+        let wrist_centre = model.wrist_centre(tool);
         Ok(Rig {
             name: arm.name.clone(),
             location: arm.location.clone(),
@@ -105,6 +109,7 @@ impl Rig {
             tool,
             tool_offset: robot.tool_offset,
             ik,
+            wrist_centre,
             q0,
         })
     }

@@ -482,7 +482,8 @@ fn follow_grasp(
         what,
         residual,
     };
-    let task = Task::new(&w.jac, &rig.ik.options().mask, &mut w.task);
+    let wrist = rig.wrist_centre.map(|c| out.tool_pose.rotation * c);
+    let task = Task::new(&w.jac, &rig.ik.options().mask, wrist.as_ref(), &mut w.task);
     let residual = task.solve(&twist, &mut out.qd);
     if residual > MOTION_TOLERANCE * (1.0 + twist.norm()) && out.ik_failure.is_none() {
         return Err(cannot(

@@ -5,7 +5,7 @@
 //! [`crate::singular`]).
 //! Stack-only for arms of at most 6 joints.
 
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// The indices of the task rows a mask keeps, and how many there are.
 fn masked_rows(mask: &[bool; 6]) -> ([usize; 6], usize) {
@@ -46,6 +46,7 @@ fn pad(mut g: Matrix6<f64>, size: usize) -> Matrix6<f64> {
 /// arm has too few joints, damped by a vanishing δ when singular. Stack only.
 enum TaskFactor {
     Square(SquareLu),
+    Wrist(WristSplit),
     /// x = Aᵀ (A Aᵀ)⁻¹ b, A the packed rows.
     LeastNorm(Matrix6<f64>, nalgebra::Cholesky<f64, nalgebra::U6>),
     /// x = (Aᵀ A + δI)⁻¹ Aᵀ b.
@@ -55,8 +56,20 @@ enum TaskFactor {
 impl TaskFactor {
     /// Factors the task rows `rows` (k of them) of `jac` (n ≤ 6 columns) into `self`: a
     /// square factor is written in place (no 300-byte move per sample).
-    fn refactor(&mut self, jac: &Matrix6xX<f64>, mask: &[bool; 6], (rows, k): ([usize; 6], usize)) {
+    fn refactor(
+        &mut self,
+        jac: &Matrix6xX<f64>,
+        mask: &[bool; 6],
+        (rows, k): ([usize; 6], usize),
+        wrist: Option<&Vector3<f64>>,
+    ) {
         let n = jac.ncols();
+        if let (Some(d), 6, 6) = (wrist, k, n) {
+            if let Some(split) = WristSplit::new(jac, d) {
+                *self = TaskFactor::Wrist(split);
+                return;
+            }
+        }
         if k == n {
             let cols = jac.as_slice();
             if !matches!(self, TaskFactor::Square(_)) {
@@ -96,9 +109,58 @@ impl TaskFactor {
     fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         match self {
             TaskFactor::Square(lu) => lu.solve(b),
+            TaskFactor::Wrist(split) => split.solve(b),
             TaskFactor::LeastNorm(a, c) => a.transpose() * c.solve(b),
             TaskFactor::LeastSquares(a, c) => c.solve(&(a.transpose() * b)),
         }
+    }
+}
+
+/// Linear velocity (m/s per rad/s) the wrist joints may give the wrist centre for the
+/// task to be split there: rounding, far below [`crate::MOTION_TOLERANCE`].
+const WRIST_TOLERANCE: f64 = 1e-12;
+
+/// The full-pose task of a six-joint arm with a spherical wrist, at the wrist centre c
+/// (Pieper 1968). With d = c − o the centre's offset from the tool origin o (world), the
+/// twist of c is (v + ω × d, ω), and the Jacobian at c is block lower triangular,
+/// [[A, 0], [C, D]]: the wrist axes pass through c and give it no velocity. So
+/// x₁ = A⁻¹ (v + ω × d) and x₂ = D⁻¹ (ω − C x₁), two 3 × 3 systems in place of a 6 × 6
+/// (with no chain of pivots: each inverse is its cofactors over the determinant).
+struct WristSplit {
+    d: Vector3<f64>,
+    a_inv: Matrix3<f64>,
+    c: Matrix3<f64>,
+    d_inv: Matrix3<f64>,
+}
+
+impl WristSplit {
+    /// The split of `jac` (6 × 6, at the tool origin) at the offset `d`; `None` where the
+    /// wrist joints move the point (it is not their centre) or a block is singular.
+    fn new(jac: &Matrix6xX<f64>, d: &Vector3<f64>) -> Option<WristSplit> {
+        let cols = jac.as_slice();
+        let angular = |j: usize| Vector3::from_column_slice(&cols[6 * j + 3..6 * j + 6]);
+        // Column j's velocity of the point c: v_j + ω_j × d.
+        let at_centre =
+            |j: usize| Vector3::from_column_slice(&cols[6 * j..6 * j + 3]) + angular(j).cross(d);
+        if (3..6).any(|j| at_centre(j).amax() > WRIST_TOLERANCE) {
+            return None;
+        }
+        let a = Matrix3::from_columns(&[at_centre(0), at_centre(1), at_centre(2)]);
+        let wrist = Matrix3::from_columns(&[angular(3), angular(4), angular(5)]);
+        Some(WristSplit {
+            d: *d,
+            a_inv: a.try_inverse()?,
+            c: Matrix3::from_columns(&[angular(0), angular(1), angular(2)]),
+            d_inv: wrist.try_inverse()?,
+        })
+    }
+
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let (v, w): (Vector3<f64>, Vector3<f64>) =
+            (b.fixed_rows::<3>(0).into(), b.fixed_rows::<3>(3).into());
+        let x1 = self.a_inv * (v + w.cross(&self.d));
+        let x2 = self.d_inv * (w - self.c * x1);
+        Vector6::new(x1.x, x1.y, x1.z, x2.x, x2.y, x2.z)
     }
 }
 
@@ -256,14 +318,17 @@ impl Default for TaskStorage {
 
 impl<'j> Task<'j> {
     /// The task of `jac` on the rows of `mask`, its factors written into `storage`.
+    /// `wrist`: for an arm with a spherical wrist, its centre's offset from the tool
+    /// origin (world axes), where a full-pose task splits in two ([`WristSplit`]).
     pub(crate) fn new(
         jac: &'j Matrix6xX<f64>,
         mask: &'j [bool; 6],
+        wrist: Option<&Vector3<f64>>,
         storage: &'j mut TaskStorage,
     ) -> Self {
         let rows = masked_rows(mask);
         let factor = (jac.ncols() <= 6).then(|| {
-            storage.0.refactor(jac, mask, rows);
+            storage.0.refactor(jac, mask, rows, wrist);
             &storage.0
         });
         Task {
@@ -469,7 +534,10 @@ pub(crate) mod tests {
         let x_true = DVector::from_vec(vec![0.3, -1.0, 0.2, 0.5, -0.7, 1.2]);
         let rhs = Vector6::from_iterator((&j * &x_true).iter().copied());
         let mut x = DVector::zeros(6);
-        assert!(Task::new(&j, &[true; 6], &mut TaskStorage::default()).solve(&rhs, &mut x) < 1e-12);
+        assert!(
+            Task::new(&j, &[true; 6], None, &mut TaskStorage::default()).solve(&rhs, &mut x)
+                < 1e-12
+        );
         assert!((x - x_true).norm() < 1e-12);
         // Four joints, four task rows: exact on the rows, residual = the other rows' misfit.
         let j4 = with_singular_values(&[3.0, 2.0, 0.5, 1.5], 0.3);
@@ -478,9 +546,73 @@ pub(crate) mod tests {
         rhs[3] += 0.01;
         let mask = [true, true, true, false, false, true];
         let mut x = DVector::zeros(4);
-        let residual = Task::new(&j4, &mask, &mut TaskStorage::default()).solve(&rhs, &mut x);
+        let residual = Task::new(&j4, &mask, None, &mut TaskStorage::default()).solve(&rhs, &mut x);
         assert!((x - x_true).norm() < 1e-12);
         assert!((residual - 0.01).abs() < 1e-12);
+    }
+
+    /// The Jacobian at the tool origin `o` of six revolute joints on the axes (z_j, p_j),
+    /// the last three through the wrist centre `c`: columns (z_j × (o − p_j), z_j).
+    fn spherical_wrist(o: &Vector3<f64>, c: &Vector3<f64>, tilt: f64) -> Matrix6xX<f64> {
+        let axes = [
+            (Vector3::z(), Vector3::new(0.0, 0.0, 0.6)),
+            (Vector3::new(0.1, 1.0, 0.0), Vector3::new(0.0, 0.2, 0.6)),
+            (Vector3::new(0.0, 1.0, 0.2), Vector3::new(0.4, 0.15, 0.6)),
+            (
+                Vector3::new(0.3, 0.1, -1.0),
+                *c + Vector3::new(0.3, 0.1, -1.0) * 0.2,
+            ),
+            (
+                Vector3::new(0.0, 1.0, 0.1),
+                *c - Vector3::new(0.0, 1.0, 0.1) * 0.05,
+            ),
+            (Vector3::new(0.2, -0.3, 1.0), *c + Vector3::x() * tilt),
+        ];
+        Matrix6xX::from_fn(6, |i, j| {
+            let (z, p) = axes[j];
+            let z = z.normalize();
+            let v = z.cross(&(o - p));
+            if i < 3 { v[i] } else { z[i - 3] }
+        })
+    }
+
+    #[test]
+    fn a_spherical_wrist_is_solved_at_its_centre_as_the_lu_solves_and_anything_else_by_the_lu() {
+        let (o, c) = (Vector3::new(0.7, 0.2, 0.3), Vector3::new(0.62, 0.18, 0.4));
+        let d = c - o;
+        let rhs = Vector6::new(0.3, -1.0, 0.2, 0.5, -0.7, 1.2);
+        let mut storage = TaskStorage::default();
+        let mut x = DVector::zeros(6);
+        let j = spherical_wrist(&o, &c, 0.0);
+        let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+        assert!(matches!(storage.0, TaskFactor::Wrist(_)));
+        let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
+            .lu()
+            .solve(&DVector::from_column_slice(rhs.as_slice()))
+            .unwrap();
+        assert!((&x - reference).amax() < 1e-12 && residual < 1e-12);
+        // Axis 6 a millimetre off the centre, or the wrong point: not split, still solved.
+        for (j, d) in [(spherical_wrist(&o, &c, 1e-3), d), (j.clone(), d * 1.01)] {
+            let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+            assert!(matches!(storage.0, TaskFactor::Square(_)));
+            let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
+                .lu()
+                .solve(&DVector::from_column_slice(rhs.as_slice()))
+                .unwrap();
+            assert!((&x - reference).amax() < 1e-12 && residual < 1e-12);
+        }
+        // Axes 4 and 6 aligned (a wrist singularity): not split; the damped solve's
+        // residual shows the twist the wrist cannot give.
+        let mut singular = j.clone();
+        let (z4, v4) = (
+            singular.fixed_view::<3, 1>(3, 3).clone_owned(),
+            singular.fixed_view::<3, 1>(0, 3).clone_owned(),
+        );
+        singular.fixed_view_mut::<3, 1>(3, 5).copy_from(&z4);
+        singular.fixed_view_mut::<3, 1>(0, 5).copy_from(&v4);
+        let residual = Task::new(&singular, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+        assert!(!matches!(storage.0, TaskFactor::Wrist(_)));
+        assert!(residual > 1e-3, "{residual}");
     }
 
     #[test]

@@ -224,6 +224,15 @@ impl ClosedForm {
         None
     }
 
+    /// The wrist centre of the PUMA type in the frame's own coordinates, where it stays
+    /// at every q (axes 4, 5 and 6 turn about it); none for a SCARA.
+    pub(crate) fn wrist_centre(&self) -> Option<Vector3<f64>> {
+        match self {
+            ClosedForm::Wrist { centre, home, .. } => Some(home.rot.tr_mul(&(centre - home.pos))),
+            ClosedForm::Scara { .. } => None,
+        }
+    }
+
     /// Whether the yaw row of the task (about world z) is about this SCARA's common axis
     /// once the root is placed by `base_rot`; always true for the full-pose structure.
     pub(crate) fn fits_base(&self, base_rot: &Matrix3<f64>) -> bool {

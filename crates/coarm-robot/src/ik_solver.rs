@@ -2,7 +2,7 @@
 //! ([`crate::closed_form`]), the numerical solver ([`Model::inverse_kinematics`]) otherwise
 //! and wherever the closed form cannot decide.
 
-use nalgebra::{DVector, Isometry3};
+use nalgebra::{DVector, Isometry3, Vector3};
 
 use crate::closed_form::ClosedForm;
 use crate::data::Data;
@@ -65,6 +65,39 @@ impl Model {
             options: options.clone(),
             closed: ClosedForm::detect(self, frame, &options.mask),
         })
+    }
+}
+
+impl Model {
+    /// The point where the last three joint axes of the chain to `frame` meet (a spherical
+    /// wrist), in `frame`'s coordinates, if the chain is of the PUMA type of
+    /// [`IkSolver`]'s closed form. The point stays fixed in `frame` at every q, and the
+    /// wrist joints give it no velocity: at it the frame's Jacobian is block triangular
+    /// (Pieper 1968).
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use coarm_robot::Model;
+    /// use coarm_robot::nalgebra::{Matrix6xX, Vector3};
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/puma560.urdf");
+    /// let puma = Model::from_urdf_file(Path::new(path))?;
+    /// let tool = puma.frame("tool").expect("tool link");
+    /// let centre = puma.wrist_centre(tool).expect("a spherical wrist");
+    /// let mut data = puma.new_data();
+    /// let q = [0.3, -0.4, -0.8, 0.2, -0.6, 1.1];
+    /// let mut jac = Matrix6xX::zeros(6);
+    /// puma.frame_jacobian(&mut data, &q, tool, &mut jac)?;
+    /// // Moved from the tool origin to the centre, the wrist columns' velocity vanishes.
+    /// let d = data.frame_pose(tool)?.rotation * centre;
+    /// for j in 3..6 {
+    ///     let (v, w) = (jac.fixed_view::<3, 1>(0, j), jac.fixed_view::<3, 1>(3, j));
+    ///     assert!((v + w.cross(&d)).norm() < 1e-12);
+    /// }
+    /// # Ok::<(), coarm_robot::RobotError>(())
+    /// ```
+    pub fn wrist_centre(&self, frame: FrameId) -> Option<Vector3<f64>> {
+        ClosedForm::detect(self, frame, &[true; 6])?.wrist_centre()
     }
 }
 

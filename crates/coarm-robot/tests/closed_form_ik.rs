@@ -106,6 +106,40 @@ fn the_shipped_arms_have_a_closed_form_and_other_structures_do_not() {
     );
 }
 
+#[test]
+fn the_wrist_centre_is_where_the_dh_model_puts_it_and_only_spherical_wrists_have_one() {
+    // PUMA_LIKE, against its DH rows: the centre is DH frame 6's origin, the flange
+    // offset back along z6 from tool0.
+    let case = cases().into_iter().find(|c| c.name == "puma").unwrap();
+    let (m, tool0) = (&case.model, case.frames[0]);
+    let centre = m.wrist_centre(tool0).expect("a spherical wrist");
+    let mut d = m.new_data();
+    let mut rng = Rng(17);
+    for _ in 0..20 {
+        let q = rng.vec(6, 3.0);
+        let expected = puma_dh_fk(&q) * coarm_robot::nalgebra::Point3::new(0.0, 0.0, -PUMA_FLANGE);
+        let found = pose(m, &mut d, &q, tool0) * coarm_robot::nalgebra::Point3::from(centre);
+        assert!((found - expected).norm() < 1e-12, "q = {q:?}");
+    }
+    // Of the frames inside the wrist, link4 (moved by joints 1–4 only) has none.
+    assert!(m.wrist_centre(case.frames[1]).is_none());
+    // The shipped PUMAs have one; the SCARA, Baxter, the test tree and the planar arm not.
+    for (name, m, tool, _) in arms() {
+        assert_eq!(m.wrist_centre(tool).is_some(), m.dof() == 6, "{name}");
+    }
+    let baxter = robot("baxter.urdf");
+    assert!(
+        baxter
+            .wrist_centre(baxter.frame("right_hand_link").unwrap())
+            .is_none()
+    );
+    for case in cases().into_iter().filter(|c| c.name != "puma") {
+        for &f in &case.frames {
+            assert!(case.model.wrist_centre(f).is_none(), "{}", case.name);
+        }
+    }
+}
+
 /// Smallest singular value of the task rows of the frame's Jacobian at q.
 fn sigma_min(m: &Model, d: &mut coarm_robot::Data, q: &[f64], f: FrameId, mask: &[bool; 6]) -> f64 {
     let mut j = Matrix6xX::zeros(m.dof());
