@@ -64,11 +64,11 @@ impl TaskFactor {
         wrist: Option<&Vector3<f64>>,
     ) {
         let n = jac.ncols();
-        if let (Some(d), 6, 6) = (wrist, k, n) {
-            if let Some(split) = WristSplit::new(jac, d) {
-                *self = TaskFactor::Wrist(split);
-                return;
-            }
+        if let (Some(d), 6, 6) = (wrist, k, n)
+            && let Some(split) = WristSplit::new(jac, d)
+        {
+            *self = TaskFactor::Wrist(split);
+            return;
         }
         if k == n {
             let cols = jac.as_slice();
