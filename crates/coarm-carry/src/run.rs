@@ -2,7 +2,7 @@
 //! pose, twist and acceleration → IK (warm-started) → q̇, q̈ from J and J̇q̇ →
 //! τ = ID + drive + Jᵀw (drive: armature, viscous and Coulomb friction of the joints' motors).
 
-use crate::task::{Task, TaskStorage, smallest_singular_value, structural_part};
+use crate::task::{Task, TaskStorage, smallest_singular_value};
 use crate::{ArmRef, CarryError, Rig};
 use coarm_robot::{Data, IkFailureKind};
 use coarm_scene::{ObjectState, Scene};
@@ -545,7 +545,8 @@ fn load_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: &Inputs) -> Result<
     }
     out.wrench_world = Wrench::new(x.unit.force * x.xi, x.unit.moment * x.xi);
     out.structural = if rig.dof() < 6 {
-        let carried = structural_part(&w.jac, &(unit_at_tool * x.xi));
+        let mask = &rig.ik.options().mask;
+        let carried = (w.task).structural_part(&w.jac, mask, &(unit_at_tool * x.xi));
         Wrench::new(
             carried.fixed_rows::<3>(0).into(),
             carried.fixed_rows::<3>(3).into(),

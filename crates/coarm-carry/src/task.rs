@@ -316,6 +316,35 @@ impl Default for TaskStorage {
     }
 }
 
+/// J's entries this small are zero: rounding in the kinematics of an axis that is exactly
+/// along a world axis (dimensionless on the rotation rows, metres on the others).
+const ZERO_ENTRY: f64 = 1e-15;
+
+impl TaskStorage {
+    /// The part of `w` no joint resists, as [`structural_part`], for the task last factored
+    /// here on `mask`'s rows of `jac`. Where that task was square and invertible and J
+    /// vanishes on the other rows (a SCARA with upright axes: no joint turns about a
+    /// horizontal axis), it is w on those rows: Jᵀ s = J_taskᵀ s_task = 0 forces s_task = 0.
+    pub(crate) fn structural_part(
+        &self,
+        jac: &Matrix6xX<f64>,
+        mask: &[bool; 6],
+        w: &Vector6<f64>,
+    ) -> Vector6<f64> {
+        let square = matches!(self.0, TaskFactor::Square(_) | TaskFactor::Wrist(_));
+        let free = |r: usize| !mask[r];
+        let vanish = jac.as_slice().chunks_exact(6).all(|col| {
+            (0..6)
+                .filter(|&r| free(r))
+                .all(|r| col[r].abs() <= ZERO_ENTRY)
+        });
+        if !(square && vanish) {
+            return structural_part(jac, w);
+        }
+        Vector6::from_fn(|r, _| if free(r) { w[r] } else { 0.0 })
+    }
+}
+
 impl<'j> Task<'j> {
     /// The task of `jac` on the rows of `mask`, its factors written into `storage`.
     /// `wrist`: for an arm with a spherical wrist, its centre's offset from the tool
@@ -668,6 +697,59 @@ pub(crate) mod tests {
         // Swap the sign of a diagonal entry: no longer positive definite.
         g[2][2] = -g[2][2];
         assert!(cholesky_solve::<4>(&g, &b).is_none());
+    }
+
+    #[test]
+    fn where_j_vanishes_off_a_square_task_the_structure_carries_those_rows_of_the_wrench() {
+        // A SCARA's Jacobian with upright axes: joints turn about z and slide along z, so
+        // the rows of ωx and ωy are zero.
+        let (mask, w) = (
+            [true, true, true, false, false, true],
+            Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.2),
+        );
+        let scara = |q2: f64| {
+            let (p1, p2) = (
+                Vector3::zeros(),
+                Vector3::new(0.4 * q2.cos(), 0.4 * q2.sin(), 0.0),
+            );
+            let o = p2 + Vector3::new(0.3, 0.1, -0.2);
+            let z = Vector3::z();
+            let rev = |p: Vector3<f64>| {
+                let v = z.cross(&(o - p));
+                [v.x, v.y, v.z, 0.0, 0.0, 1.0]
+            };
+            let cols = [rev(p1), rev(p2), [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], rev(o)];
+            Matrix6xX::from_fn(4, |i, j| cols[j][i])
+        };
+        let mut storage = TaskStorage::default();
+        let j = scara(0.7);
+        let _ = Task::new(&j, &mask, None, &mut storage);
+        let fast = storage.structural_part(&j, &mask, &w);
+        assert_eq!(fast, Vector6::new(0.0, 0.0, 0.0, 3.0, -1.0, 0.0));
+        assert!((fast - structural_part(&j, &w)).amax() < 1e-12);
+        // Tilted axes: the rows do not vanish, and the general projection answers.
+        let tilt = Rotation3::from_euler_angles(0.1, 0.0, 0.0);
+        let mut tilted = j.clone();
+        for mut col in tilted.column_iter_mut() {
+            let (v, a) = (tilt * col.fixed_rows::<3>(0), tilt * col.fixed_rows::<3>(3));
+            col.fixed_rows_mut::<3>(0).copy_from(&v);
+            col.fixed_rows_mut::<3>(3).copy_from(&a);
+        }
+        let _ = Task::new(&tilted, &mask, None, &mut storage);
+        assert_eq!(
+            storage.structural_part(&tilted, &mask, &w),
+            structural_part(&tilted, &w)
+        );
+        // Two joints that move the tool alike (a singular task): the general projection,
+        // which finds the larger null space.
+        let mut singular = j.clone();
+        let first = singular.column(0).clone_owned();
+        singular.set_column(1, &first);
+        let _ = Task::new(&singular, &mask, None, &mut storage);
+        let s = storage.structural_part(&singular, &mask, &w);
+        assert_eq!(s, structural_part(&singular, &w));
+        assert!((singular.transpose() * s).amax() < 1e-12);
+        assert!((s - Vector6::new(0.0, 0.0, 0.0, 3.0, -1.0, 0.0)).amax() > 1e-3);
     }
 
     #[test]

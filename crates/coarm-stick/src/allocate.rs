@@ -85,6 +85,23 @@ impl ObjectFrameMotion {
     }
 }
 
+/// Eqs. (2)–(3): the inertial force and moment and the gravity on a stick with the
+/// share ξ of the object's mass and inertia, (q_f, q_n, g_i), object axes.
+fn stick_loads(
+    object: &RigidObject,
+    xi: f64,
+    m: &ObjectFrameMotion,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    // Eq. (3): the stick's share of mass and inertia.
+    let m_i = xi * object.mass();
+    let i_ci = object.inertia() * xi;
+    // Eq. (2): inertial loads and gravity on the stick.
+    let q_f = -m_i * m.linear_acceleration;
+    let q_n =
+        -(i_ci * m.angular_acceleration) - m.angular_velocity.cross(&(i_ci * m.angular_velocity));
+    (q_f, q_n, m_i * m.gravity)
+}
+
 /// Eqs. (3)–(6) for one arm, everything in object axes.
 pub(crate) fn arm_parts(
     object: &RigidObject,
@@ -93,14 +110,7 @@ pub(crate) fn arm_parts(
     m: &ObjectFrameMotion,
 ) -> WrenchParts {
     let l = grasp.offset();
-    // Eq. (3): the stick's share of mass and inertia.
-    let m_i = xi * object.mass();
-    let i_ci = object.inertia() * xi;
-    // Eq. (2): inertial loads and gravity on the stick.
-    let q_f = -m_i * m.linear_acceleration;
-    let q_n =
-        -(i_ci * m.angular_acceleration) - m.angular_velocity.cross(&(i_ci * m.angular_velocity));
-    let g_i = m_i * m.gravity;
+    let (q_f, q_n, g_i) = stick_loads(object, xi, m);
     // Eq. (4): static part.
     let f_sd = -g_i;
     let n_sd = -l.cross(&f_sd);
@@ -149,8 +159,14 @@ pub fn unit_totals_into(
 ) -> Result<(), StickError> {
     check_count(grasps, out.len(), "output slots")?;
     let m = ObjectFrameMotion::new(motion, gravity_world)?;
+    // Eqs. (4) + (5) at ξ_i = 1: the force f = −g_i − q_f is every arm's, the moment
+    // −L_i × f − q_n differs by the lever alone; so f and −q_n are rotated once.
+    let (q_f, q_n, g_i) = stick_loads(object, 1.0, &m);
+    let force = m.to_world * (-g_i - q_f);
+    let moment = m.to_world * -q_n;
     for (slot, grasp) in out.iter_mut().zip(grasps) {
-        *slot = arm_parts(object, grasp, 1.0, &m).total.rotated(&m.to_world);
+        let lever = m.to_world * grasp.offset();
+        *slot = Wrench::new(force, moment - lever.cross(&force));
     }
     Ok(())
 }
