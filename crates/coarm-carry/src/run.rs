@@ -2,7 +2,7 @@
 //! pose, twist and acceleration → IK (warm-started) → q̇, q̈ from J and J̇q̇ →
 //! τ = ID + drive + Jᵀw (drive: armature, viscous and Coulomb friction of the joints' motors).
 
-use crate::task::{Task, TaskStorage, smallest_singular_value};
+use crate::task::{Residual, Task, TaskStorage, smallest_singular_value};
 use crate::{ArmRef, CarryError, Rig};
 use coarm_robot::{Data, IkFailureKind};
 use coarm_scene::{ObjectState, Scene};
@@ -476,16 +476,16 @@ fn follow_grasp(
     let r = out.tool_pose.translation.vector - s.position;
     let (omega, alpha) = (s.angular_velocity, s.angular_acceleration);
     let twist = stack(&(s.velocity + omega.cross(&r)), &omega);
-    let cannot = |what, residual| CarryError::CannotFollow {
+    let cannot = |what, residual: Residual| CarryError::CannotFollow {
         arm: ArmRef::new(&rig.name, &rig.location),
         t: s.t,
         what,
-        residual,
+        residual: residual.value(),
     };
     let wrist = rig.wrist_centre.map(|c| out.tool_pose.rotation * c);
     let task = Task::new(&w.jac, &rig.ik.options().mask, wrist.as_ref(), &mut w.task);
     let residual = task.solve(&twist, &mut out.qd);
-    if residual > MOTION_TOLERANCE * (1.0 + twist.norm()) && out.ik_failure.is_none() {
+    if residual.exceeds(MOTION_TOLERANCE * (1.0 + twist.norm())) && out.ik_failure.is_none() {
         return Err(cannot(
             "the grasp velocity needs a joint the arm lacks (m/s, rad/s)",
             residual,
@@ -500,7 +500,7 @@ fn follow_grasp(
         &alpha,
     ) - bias;
     let residual = task.solve(&accel, &mut out.qdd);
-    if residual > MOTION_TOLERANCE * (1.0 + accel.norm()) && out.ik_failure.is_none() {
+    if residual.exceeds(MOTION_TOLERANCE * (1.0 + accel.norm())) && out.ik_failure.is_none() {
         return Err(cannot(
             "the grasp acceleration needs a joint the arm lacks (m/s², rad/s²)",
             residual,

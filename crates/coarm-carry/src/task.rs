@@ -370,35 +370,53 @@ impl<'j> Task<'j> {
 
     /// x for `rhs`; returns the residual |J x − rhs| over all six rows, zero when the
     /// motion is feasible.
-    pub(crate) fn solve(&self, rhs: &Vector6<f64>, x: &mut DVector<f64>) -> f64 {
+    pub(crate) fn solve(&self, rhs: &Vector6<f64>, x: &mut DVector<f64>) -> Residual {
         let Some(factor) = &self.factor else {
             return solve_task_redundant(self.jac, rhs, self.mask, x);
         };
-        let (rows, k) = &self.rows;
-        let mut b = Vector6::zeros();
-        for (i, &r) in rows[..*k].iter().enumerate() {
-            b[i] = rhs[r];
+        let solution = match self.rows {
+            (_, 6) => factor.solve(rhs),
+            (rows, k) => factor.solve(&Vector6::from_fn(
+                |i, _| if i < k { rhs[rows[i]] } else { 0.0 },
+            )),
+        };
+        // Entry by entry: a copy of a run-time length is a call to memcpy.
+        for (xi, &si) in x.as_mut_slice().iter_mut().zip(solution.as_slice()) {
+            *xi = si;
         }
-        let solution = factor.solve(&b);
-        let n = self.jac.ncols();
-        x.as_mut_slice().copy_from_slice(&solution.as_slice()[..n]);
         residual(self.jac, x.as_slice(), rhs)
     }
 }
 
+/// A residual |J x − rhs|, kept squared until it is read: a comparison needs no root.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Residual(f64);
+
+impl Residual {
+    /// Whether the residual is above `limit` (≥ 0).
+    pub(crate) fn exceeds(self, limit: f64) -> bool {
+        self.0 > limit * limit
+    }
+
+    pub(crate) fn value(self) -> f64 {
+        self.0.sqrt()
+    }
+}
+
 /// |J x − rhs|, J's columns accumulated in order (no temporary matrix).
-fn residual(jac: &Matrix6xX<f64>, x: &[f64], rhs: &Vector6<f64>) -> f64 {
+fn residual(jac: &Matrix6xX<f64>, x: &[f64], rhs: &Vector6<f64>) -> Residual {
     let mut r = [0.0; 6];
     for (col, &xc) in jac.as_slice().chunks_exact(6).zip(x) {
         for (ri, &j) in r.iter_mut().zip(col) {
             *ri += j * xc;
         }
     }
-    r.iter()
-        .zip(rhs.iter())
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt()
+    Residual(
+        r.iter()
+            .zip(rhs.iter())
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum(),
+    )
 }
 
 /// [`Task::solve`] for more than 6 joints: the least-norm solution (allocates).
@@ -407,7 +425,7 @@ fn solve_task_redundant(
     rhs: &Vector6<f64>,
     mask: &[bool; 6],
     x: &mut DVector<f64>,
-) -> f64 {
+) -> Residual {
     let (rows, k) = masked_rows(mask);
     let a = DMatrix::from_fn(k, jac.ncols(), |i, j| jac[(rows[i], j)]);
     let b = DVector::from_iterator(k, rows[..k].iter().map(|&r| rhs[r]));
@@ -420,7 +438,7 @@ fn solve_task_redundant(
         .expect("damped Gram matrix is positive definite")
         .solve(&b);
     x.copy_from(&(a.transpose() * y));
-    (jac * &*x - rhs).norm()
+    Residual((jac * &*x - rhs).norm_squared())
 }
 
 /// The part of `w` with no joint torque (Jᵀ w = 0): w − J (JᵀJ)⁺ Jᵀ w; zero for arms
@@ -564,7 +582,9 @@ pub(crate) mod tests {
         let rhs = Vector6::from_iterator((&j * &x_true).iter().copied());
         let mut x = DVector::zeros(6);
         assert!(
-            Task::new(&j, &[true; 6], None, &mut TaskStorage::default()).solve(&rhs, &mut x)
+            Task::new(&j, &[true; 6], None, &mut TaskStorage::default())
+                .solve(&rhs, &mut x)
+                .value()
                 < 1e-12
         );
         assert!((x - x_true).norm() < 1e-12);
@@ -575,7 +595,9 @@ pub(crate) mod tests {
         rhs[3] += 0.01;
         let mask = [true, true, true, false, false, true];
         let mut x = DVector::zeros(4);
-        let residual = Task::new(&j4, &mask, None, &mut TaskStorage::default()).solve(&rhs, &mut x);
+        let residual = Task::new(&j4, &mask, None, &mut TaskStorage::default())
+            .solve(&rhs, &mut x)
+            .value();
         assert!((x - x_true).norm() < 1e-12);
         assert!((residual - 0.01).abs() < 1e-12);
     }
@@ -613,7 +635,9 @@ pub(crate) mod tests {
         let mut storage = TaskStorage::default();
         let mut x = DVector::zeros(6);
         let j = spherical_wrist(&o, &c, 0.0);
-        let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+        let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage)
+            .solve(&rhs, &mut x)
+            .value();
         assert!(matches!(storage.0, TaskFactor::Wrist(_)));
         let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
             .lu()
@@ -622,7 +646,9 @@ pub(crate) mod tests {
         assert!((&x - reference).amax() < 1e-12 && residual < 1e-12);
         // Axis 6 a millimetre off the centre, or the wrong point: not split, still solved.
         for (j, d) in [(spherical_wrist(&o, &c, 1e-3), d), (j.clone(), d * 1.01)] {
-            let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+            let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage)
+                .solve(&rhs, &mut x)
+                .value();
             assert!(matches!(storage.0, TaskFactor::Square(_)));
             let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
                 .lu()
@@ -639,7 +665,9 @@ pub(crate) mod tests {
         );
         singular.fixed_view_mut::<3, 1>(3, 5).copy_from(&z4);
         singular.fixed_view_mut::<3, 1>(0, 5).copy_from(&v4);
-        let residual = Task::new(&singular, &[true; 6], Some(&d), &mut storage).solve(&rhs, &mut x);
+        let residual = Task::new(&singular, &[true; 6], Some(&d), &mut storage)
+            .solve(&rhs, &mut x)
+            .value();
         assert!(!matches!(storage.0, TaskFactor::Wrist(_)));
         assert!(residual > 1e-3, "{residual}");
     }
