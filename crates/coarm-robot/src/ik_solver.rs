@@ -172,10 +172,11 @@ impl IkSolver {
                 orientation_error: f64::NAN,
             });
         }
-        if self
-            .without_search(model, data, target, q_start, q)
-            .is_some()
-        {
+        // The start's errors are not returned here: a clear acceptance needs no log or root.
+        let start_reaches = self.place_start(model, data, q_start, q)
+            && (self.clearly_within(model, data, target)
+                || self.within_tolerance(model, data, target).is_some());
+        if start_reaches || (self.closed_form_into(model, data, target, q_start, q)).is_some() {
             return Ok(0);
         }
         let sol = model.inverse_kinematics(data, self.frame, target, q_start, &self.options)?;
@@ -208,14 +209,49 @@ impl IkSolver {
         q_start: &[f64],
         q: &mut [f64],
     ) -> Option<(f64, f64)> {
-        if model.check_q(data, q_start).is_err() || q_start.iter().any(|x| !x.is_finite()) {
+        if !self.place_start(model, data, q_start, q) {
             return None;
+        }
+        self.within_tolerance(model, data, target)
+    }
+
+    /// `q_start` brought into the limits, into `q`, and its kinematics into `data`; false
+    /// (nothing done) for a start of the wrong length or not finite.
+    fn place_start(&self, model: &Model, data: &mut Data, q_start: &[f64], q: &mut [f64]) -> bool {
+        if model.check_q(data, q_start).is_err() || q_start.iter().any(|x| !x.is_finite()) {
+            return false;
         }
         for ((x, &s), j) in q.iter_mut().zip(q_start).zip(model.joints()) {
             *x = j.limits.clamp(s);
         }
         model.fk_bodies(&mut data.kin, q);
-        self.within_tolerance(model, data, target)
+        true
+    }
+
+    /// True only where [`IkSolver::within_tolerance`] accepts, by a factor of two on both
+    /// errors, for the full-pose task, without the rotation log and the roots: with
+    /// E = R* Rᵀ, cos θ = (tr E − 1)/2 > 1/2 and sin θ = |vee(E − Eᵀ)|/2 ≤ tol/4 give
+    /// θ ≤ asin(tol/4) < tol/2; and |p* − p|² ≤ (tol/2)². False says nothing.
+    fn clearly_within(&self, model: &Model, data: &Data, target: &Isometry3<f64>) -> bool {
+        let options = &self.options;
+        if options.mask != [true; 6] || options.orientation_tolerance > 1.0 {
+            return false;
+        }
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        let near = 0.5 * options.position_tolerance;
+        if (target.translation.vector - o).norm_squared() > near * near {
+            return false;
+        }
+        let e = target.rotation.to_rotation_matrix().into_inner() * r.transpose();
+        let cos = 0.5 * (e.trace() - 1.0);
+        let sin = 0.5
+            * Vector3::new(
+                e[(2, 1)] - e[(1, 2)],
+                e[(0, 2)] - e[(2, 0)],
+                e[(1, 0)] - e[(0, 1)],
+            );
+        let small = 0.25 * options.orientation_tolerance;
+        cos > 0.5 && sin.norm_squared() <= small * small
     }
 
     /// The masked errors of the frame at the kinematics in `data` against `target`, if
@@ -272,5 +308,58 @@ impl IkSolver {
         q.copy_from_slice(&best[..n]);
         model.fk_bodies(&mut data.kin, q);
         self.within_tolerance(model, data, target)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    /// The quick acceptance never accepts what the exact errors refuse, and it accepts
+    /// errors of a quarter of the tolerance: on the PUMA 560 at poses moved from the
+    /// frame's own by 0–2 tolerances in position and in angle.
+    #[test]
+    fn a_clear_acceptance_is_an_acceptance_and_small_errors_are_clear() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/puma560.urdf");
+        let puma = Model::from_urdf_file(std::path::Path::new(path)).unwrap();
+        let tool = puma.frame("tool").unwrap();
+        let solver = puma.ik_solver(tool, &IkOptions::full_pose()).unwrap();
+        let tol = solver.options.position_tolerance;
+        assert_eq!(tol, solver.options.orientation_tolerance);
+        let mut data = puma.new_data();
+        let (mut clear, mut exact) = (0, 0);
+        let mut k = 0u32;
+        let mut next = || {
+            k += 1;
+            // Weyl's sequence: spread over [0, 1).
+            (f64::from(k) * 0.618_033_988_749_895).fract()
+        };
+        for i in 0..400 {
+            let q: Vec<f64> = (0..6).map(|_| 4.0 * next() - 2.0).collect();
+            puma.forward_kinematics(&mut data, &q).unwrap();
+            let at = data.frame_pose(tool).unwrap();
+            let dir = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+            let axis = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+            let (dp, da) = if i % 4 == 0 {
+                (0.24 * tol, 0.24 * tol)
+            } else {
+                (2.0 * tol * next(), 2.0 * tol * next())
+            };
+            let target = Isometry3::from_parts(
+                Translation3::from(at.translation.vector + dir * dp),
+                UnitQuaternion::from_scaled_axis(axis * da) * at.rotation,
+            );
+            let quick = solver.clearly_within(&puma, &data, &target);
+            let within = solver.within_tolerance(&puma, &data, &target).is_some();
+            assert!(!quick || within, "pose {i}: accepted quickly, refused exactly");
+            if i % 4 == 0 {
+                assert!(quick, "pose {i}: a quarter of the tolerance is clear");
+            }
+            clear += usize::from(quick);
+            exact += usize::from(within);
+        }
+        // Both outcomes occur among the others: the test sees the boundary.
+        assert!(clear < exact && exact < 400, "{clear} clear, {exact} within");
     }
 }
