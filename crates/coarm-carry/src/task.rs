@@ -145,13 +145,11 @@ impl WristSplit {
         if (3..6).any(|j| at_centre(j).amax() > WRIST_TOLERANCE) {
             return None;
         }
-        let a = Matrix3::from_columns(&[at_centre(0), at_centre(1), at_centre(2)]);
-        let wrist = Matrix3::from_columns(&[angular(3), angular(4), angular(5)]);
         Some(WristSplit {
             d: *d,
-            a_inv: a.try_inverse()?,
+            a_inv: inverse_of_columns(&at_centre(0), &at_centre(1), &at_centre(2))?,
             c: Matrix3::from_columns(&[angular(0), angular(1), angular(2)]),
-            d_inv: wrist.try_inverse()?,
+            d_inv: inverse_of_columns(&angular(3), &angular(4), &angular(5))?,
         })
     }
 
@@ -162,6 +160,27 @@ impl WristSplit {
         let x2 = self.d_inv * (w - self.c * x1);
         Vector6::new(x1.x, x1.y, x1.z, x2.x, x2.y, x2.z)
     }
+}
+
+/// The inverse of the 3 × 3 matrix with columns a, b, c: the rows b × c, c × a and a × b
+/// over the determinant a · (b × c) (its adjugate over its determinant; one division).
+/// `None` if the determinant is zero or not finite.
+fn inverse_of_columns(
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    c: &Vector3<f64>,
+) -> Option<Matrix3<f64>> {
+    let (bc, ca, ab) = (b.cross(c), c.cross(a), a.cross(b));
+    let det = a.dot(&bc);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some(Matrix3::from_rows(&[
+        (bc * inv).transpose(),
+        (ca * inv).transpose(),
+        (ab * inv).transpose(),
+    ]))
 }
 
 /// LU factors with partial pivoting (P A = L U, L unit lower) of the k × k block at the
@@ -670,6 +689,21 @@ pub(crate) mod tests {
             .value();
         assert!(!matches!(storage.0, TaskFactor::Wrist(_)));
         assert!(residual > 1e-3, "{residual}");
+    }
+
+    #[test]
+    fn the_inverse_of_three_columns_is_nalgebra_s_and_none_when_singular() {
+        let (a, b, c) = (
+            Vector3::new(0.3, -1.0, 0.2),
+            Vector3::new(0.5, 0.7, -1.2),
+            Vector3::new(-0.1, 0.4, 0.9),
+        );
+        let m = Matrix3::from_columns(&[a, b, c]);
+        let inv = inverse_of_columns(&a, &b, &c).unwrap();
+        assert!((inv - m.try_inverse().unwrap()).amax() < 1e-14);
+        assert!((inv * m - Matrix3::identity()).amax() < 1e-14);
+        assert!(inverse_of_columns(&a, &b, &(a * 2.0 - b)).is_none_or(|i| i.amax() > 1e12));
+        assert!(inverse_of_columns(&a, &b, &Vector3::zeros()).is_none());
     }
 
     #[test]

@@ -352,7 +352,10 @@ mod tests {
             );
             let quick = solver.clearly_within(&puma, &data, &target);
             let within = solver.within_tolerance(&puma, &data, &target).is_some();
-            assert!(!quick || within, "pose {i}: accepted quickly, refused exactly");
+            assert!(
+                !quick || within,
+                "pose {i}: accepted quickly, refused exactly"
+            );
             if i % 4 == 0 {
                 assert!(quick, "pose {i}: a quarter of the tolerance is clear");
             }
@@ -360,6 +363,9 @@ mod tests {
             exact += usize::from(within);
         }
         // Both outcomes occur among the others: the test sees the boundary.
-        assert!(clear < exact && exact < 400, "{clear} clear, {exact} within");
+        assert!(
+            clear < exact && exact < 400,
+            "{clear} clear, {exact} within"
+        );
     }
 }
