@@ -491,10 +491,14 @@ fn follow_grasp(
             residual,
         ));
     }
-    let bias = rig
-        .model
-        .frame_bias_acceleration(&mut w.data, out.q.as_slice(), out.qd.as_slice(), rig.tool)
-        .map_err(|e| evaluation(rig, e))?;
+    // J̇q̇ from J's columns; by a pass over the bodies where mimic joints sum them.
+    let bias = match rig.model.bias_from_jacobian(&w.jac, out.qd.as_slice()) {
+        Some(bias) => bias,
+        None => rig
+            .model
+            .frame_bias_acceleration(&mut w.data, out.q.as_slice(), out.qd.as_slice(), rig.tool)
+            .map_err(|e| evaluation(rig, e))?,
+    };
     let accel = stack(
         &(s.linear_acceleration + alpha.cross(&r) + omega.cross(&omega.cross(&r))),
         &alpha,

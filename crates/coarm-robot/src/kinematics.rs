@@ -288,6 +288,41 @@ impl Model {
         Ok(Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z))
     }
 
+    /// Bias acceleration J̇q̇ of a frame from its Jacobian `jac` at q (as
+    /// [`Model::frame_jacobian`] gives it) and `qd`: [`Model::frame_bias_acceleration`]
+    /// without another pass over the bodies. `None` for a model with mimic joints (its
+    /// columns then sum several bodies') or a `qd` of another length.
+    ///
+    /// Column i = (J_v,i, J_ω,i) of joint i moves with the body before it, which turns at
+    /// ω_{i−1} = Σ_{k<i} J_ω,k q̇_k; the frame origin moves against joint i's axis at
+    /// V_i + ω_{i−1} × (o − p_i), with V_i = Σ_{k≥i} J_v,k q̇_k. Differentiating
+    /// (z_i × (o − p_i), z_i) with ż_i = ω_{i−1} × z_i, by Jacobi's identity,
+    /// J̇_i = (ω_{i−1} × J_v,i + J_ω,i × V_i, ω_{i−1} × J_ω,i); a prismatic column (z_i, 0)
+    /// gives (ω_{i−1} × z_i, 0), the same formula. Bodies are numbered parents first, so
+    /// the columns come in the chain's order and those off the frame's chain are zero.
+    pub fn bias_from_jacobian(&self, jac: &Matrix6xX<f64>, qd: &[f64]) -> Option<Vector6<f64>> {
+        if self.coupling.is_some() || qd.len() != jac.ncols() {
+            return None;
+        }
+        let column = |c: &[f64]| {
+            (
+                Vector3::new(c[0], c[1], c[2]),
+                Vector3::new(c[3], c[4], c[5]),
+            )
+        };
+        let columns = || jac.as_slice().chunks_exact(6).map(column).zip(qd);
+        let mut v: Vector3<f64> = columns().map(|((jv, _), &x)| jv * x).sum();
+        let (mut w, mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+        for ((jv, jw), &x) in columns() {
+            // Here v = V_i and w = ω_{i−1}.
+            lin += (w.cross(&jv) + jw.cross(&v)) * x;
+            ang += w.cross(&jw) * x;
+            v -= jv * x;
+            w += jw * x;
+        }
+        Some(Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+    }
+
     /// Bias acceleration J̇q̇ of `frame`: (acceleration of its origin, angular acceleration) at q̈ = 0, world axes.
     ///
     /// The linear part is the classical acceleration of the origin, so a_origin = J q̈ + J̇q̇ exactly.

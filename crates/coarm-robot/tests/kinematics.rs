@@ -68,6 +68,10 @@ proptest! {
                 let fd = (jp - jm) / (2.0 * h);
                 let bias = c.model.frame_bias_acceleration(&mut d, &q, &qd, f).unwrap();
                 prop_assert!((fd - bias).amax() < 1e-6 * (1.0 + fd.amax()), "{} {:?}: {} vs {}", c.name, f, bias, fd);
+                // From the Jacobian's columns alone: the same, to rounding.
+                let from_j = c.model.bias_from_jacobian(&jacobian(&c.model, &mut d, &q, f), &qd).unwrap();
+                prop_assert!((fd - from_j).amax() < 1e-6 * (1.0 + fd.amax()), "{} {:?}: {} vs {}", c.name, f, from_j, fd);
+                prop_assert!((bias - from_j).amax() < 1e-12 * (1.0 + bias.amax()), "{} {:?}: {} vs {}", c.name, f, from_j, bias);
             }
         }
     }

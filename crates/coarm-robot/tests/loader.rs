@@ -73,6 +73,15 @@ fn mimic_joint_is_the_projected_independent_model() {
         .unwrap();
     assert!((jc.column(0) - (jf.column(0) + jf.column(1) * k)).amax() < 1e-12);
     assert!((jc.column(1) - jf.column(2)).amax() < 1e-12);
+    // J̇q̇ from the summed columns would be wrong: refused, and the body pass answers.
+    assert!(coupled.bias_from_jacobian(&jc, &qd).is_none());
+    let bias_c = coupled
+        .frame_bias_acceleration(&mut dc, &q, &qd, tool)
+        .unwrap();
+    let bias_f = free
+        .frame_bias_acceleration(&mut df, &full(q, c), &full(qd, 0.0), tool)
+        .unwrap();
+    assert!((bias_c - bias_f).amax() < 1e-12);
     let pc = dc.frame_pose(tool).unwrap();
     let pf = df.frame_pose(tool).unwrap();
     assert!((pc.translation.vector - pf.translation.vector).norm() < 1e-12);
