@@ -304,16 +304,17 @@ impl Model {
         if self.coupling.is_some() || qd.len() != jac.ncols() {
             return None;
         }
-        let column = |c: &[f64]| {
-            (
+        let columns = || jac.as_slice().chunks_exact(6).zip(qd);
+        let mut v = Vector3::zeros();
+        for (c, &x) in columns() {
+            v += Vector3::new(c[0], c[1], c[2]) * x;
+        }
+        let (mut w, mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+        for (c, &x) in columns() {
+            let (jv, jw) = (
                 Vector3::new(c[0], c[1], c[2]),
                 Vector3::new(c[3], c[4], c[5]),
-            )
-        };
-        let columns = || jac.as_slice().chunks_exact(6).map(column).zip(qd);
-        let mut v: Vector3<f64> = columns().map(|((jv, _), &x)| jv * x).sum();
-        let (mut w, mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-        for ((jv, jw), &x) in columns() {
+            );
             // Here v = V_i and w = ω_{i−1}.
             lin += (w.cross(&jv) + jw.cross(&v)) * x;
             ang += w.cross(&jw) * x;
