@@ -3,7 +3,7 @@
 use crate::{ArmRef, CarryError};
 use coarm_robot::{ChainSpec, Data, Drive, FrameId, IkOptions, IkSolver, Model, RobotError};
 use coarm_scene::{Arm, ArmRobot, Location};
-use nalgebra::{DVector, Isometry3, Vector3};
+use nalgebra::{DVector, Isometry3, UnitQuaternion, Vector3};
 
 /// Largest orientation error (rad) of a tool that is said to hold its grasp.
 pub const ORIENTATION_TOLERANCE: f64 = 1e-6;
@@ -158,6 +158,9 @@ impl Rig {
         if self.orientation_checked_by_ik() {
             return Ok((iterations, reached));
         }
+        if clearly_within_angle(&reached.rotation, &target.rotation, ORIENTATION_TOLERANCE) {
+            return Ok((iterations, reached));
+        }
         let tilt = reached.rotation.angle_to(&target.rotation);
         if tilt > ORIENTATION_TOLERANCE {
             return Err(CarryError::CannotFollow {
@@ -185,6 +188,13 @@ impl Rig {
     }
 }
 
+/// True only where `a` and `b` are less than `tolerance` apart (rad), by a factor of two,
+/// with no arctangent: the angle of e = a⁻¹ b is 2 atan(|e_v| / |e_w|) ≤ 2 |e_v| / |e_w|.
+fn clearly_within_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, tolerance: f64) -> bool {
+    let e = a.inverse() * b;
+    e.imag().norm_squared() * 16.0 <= e.w * e.w * tolerance * tolerance
+}
+
 /// The model with the scene's `drives` values in place of the URDF's (field by field).
 fn with_scene_drives(mut model: Model, robot: &ArmRobot) -> Result<Model, RobotError> {
     for (joint, o) in &robot.drives {
@@ -208,5 +218,32 @@ fn is_missing_tool(e: &RobotError) -> bool {
         RobotError::InFile { source, .. } => is_missing_tool(source),
         RobotError::UnknownChainLink { role, .. } => *role == "tool",
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_clear_angle_is_within_the_tolerance_and_a_quarter_of_it_is_clear() {
+        let a = UnitQuaternion::from_euler_angles(0.3, -1.2, 2.0);
+        let tol = ORIENTATION_TOLERANCE;
+        let (mut clear, mut within) = (0, 0);
+        for k in 0..400 {
+            let f = |m: f64| (f64::from(k) * m).fract() - 0.5;
+            let axis = Vector3::new(f(0.618), f(0.414), f(0.732)).normalize();
+            let angle = 2.0 * tol * (f(0.303) + 0.5);
+            let b = UnitQuaternion::from_scaled_axis(axis * angle) * a;
+            let quick = clearly_within_angle(&b, &a, tol);
+            assert!(!quick || a.angle_to(&b) <= tol, "{angle}");
+            assert!(quick || angle > 0.25 * tol, "{angle} is clear");
+            clear += usize::from(quick);
+            within += usize::from(angle <= tol);
+        }
+        assert!(
+            clear > 0 && clear < within && within < 400,
+            "{clear} {within}"
+        );
     }
 }
