@@ -229,17 +229,22 @@ impl IkSolver {
     }
 
     /// True only where [`IkSolver::within_tolerance`] accepts, by a factor of two on both
-    /// errors, for the full-pose task, without the rotation log and the roots: with
-    /// E = R* Rᵀ, cos θ = (tr E − 1)/2 > 1/2 and sin θ = |vee(E − Eᵀ)|/2 ≤ tol/4 give
-    /// θ ≤ asin(tol/4) < tol/2; and |p* − p|² ≤ (tol/2)². False says nothing.
+    /// errors, without the rotation log and the roots. With E = R* Rᵀ of angle θ, the log
+    /// is s θ / sin θ for s = vee(E − Eᵀ)/2, and cos θ = (tr E − 1)/2 > 1/2 bounds
+    /// θ / sin θ below 1.21: so the task's rows of s within tol/4 put its rows of the log
+    /// within tol/2; and the task's rows of p* − p within tol/2. False says nothing.
     fn clearly_within(&self, model: &Model, data: &Data, target: &Isometry3<f64>) -> bool {
         let options = &self.options;
-        if options.mask != [true; 6] || options.orientation_tolerance > 1.0 {
-            return false;
-        }
+        let mask = &options.mask;
         let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        let dp = target.translation.vector - o;
         let near = 0.5 * options.position_tolerance;
-        if (target.translation.vector - o).norm_squared() > near * near {
+        if (0..3)
+            .filter(|&k| mask[k])
+            .map(|k| dp[k] * dp[k])
+            .sum::<f64>()
+            > near * near
+        {
             return false;
         }
         let e = target.rotation.to_rotation_matrix().into_inner() * r.transpose();
@@ -251,7 +256,11 @@ impl IkSolver {
                 e[(1, 0)] - e[(0, 1)],
             );
         let small = 0.25 * options.orientation_tolerance;
-        cos > 0.5 && sin.norm_squared() <= small * small
+        let sin2: f64 = (0..3)
+            .filter(|&k| mask[3 + k])
+            .map(|k| sin[k] * sin[k])
+            .sum();
+        cos > 0.5 && sin2 <= small * small
     }
 
     /// The masked errors of the frame at the kinematics in `data` against `target`, if
@@ -317,55 +326,64 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
 
     /// The quick acceptance never accepts what the exact errors refuse, and it accepts
-    /// errors of a quarter of the tolerance: on the PUMA 560 at poses moved from the
-    /// frame's own by 0–2 tolerances in position and in angle.
+    /// errors of a quarter of the tolerance: on the PUMA 560 (full pose) and the Adept One
+    /// (position and yaw; its tilt is left free) at poses moved from the frame's own by
+    /// 0–2 tolerances in position and in angle, about any axis.
     #[test]
     fn a_clear_acceptance_is_an_acceptance_and_small_errors_are_clear() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/puma560.urdf");
-        let puma = Model::from_urdf_file(std::path::Path::new(path)).unwrap();
-        let tool = puma.frame("tool").unwrap();
-        let solver = puma.ik_solver(tool, &IkOptions::full_pose()).unwrap();
-        let tol = solver.options.position_tolerance;
-        assert_eq!(tol, solver.options.orientation_tolerance);
-        let mut data = puma.new_data();
-        let (mut clear, mut exact) = (0, 0);
-        let mut k = 0u32;
-        let mut next = || {
-            k += 1;
-            // Weyl's sequence: spread over [0, 1).
-            (f64::from(k) * 0.618_033_988_749_895).fract()
-        };
-        for i in 0..400 {
-            let q: Vec<f64> = (0..6).map(|_| 4.0 * next() - 2.0).collect();
-            puma.forward_kinematics(&mut data, &q).unwrap();
-            let at = data.frame_pose(tool).unwrap();
-            let dir = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
-            let axis = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
-            let (dp, da) = if i % 4 == 0 {
-                (0.24 * tol, 0.24 * tol)
-            } else {
-                (2.0 * tol * next(), 2.0 * tol * next())
+        for (file, options) in [
+            ("puma560.urdf", IkOptions::full_pose()),
+            ("adept_one.urdf", IkOptions::position_and_yaw()),
+        ] {
+            let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/");
+            let arm = Model::from_urdf_file(&std::path::Path::new(dir).join(file)).unwrap();
+            let tool = arm.frame("tool").unwrap();
+            let solver = arm.ik_solver(tool, &options).unwrap();
+            let tol = solver.options.position_tolerance;
+            assert_eq!(tol, solver.options.orientation_tolerance);
+            let mut data = arm.new_data();
+            let (mut clear, mut exact) = (0, 0);
+            let mut k = 0u32;
+            let mut next = || {
+                k += 1;
+                // Weyl's sequence: spread over [0, 1).
+                (f64::from(k) * 0.618_033_988_749_895).fract()
             };
-            let target = Isometry3::from_parts(
-                Translation3::from(at.translation.vector + dir * dp),
-                UnitQuaternion::from_scaled_axis(axis * da) * at.rotation,
-            );
-            let quick = solver.clearly_within(&puma, &data, &target);
-            let within = solver.within_tolerance(&puma, &data, &target).is_some();
-            assert!(
-                !quick || within,
-                "pose {i}: accepted quickly, refused exactly"
-            );
-            if i % 4 == 0 {
-                assert!(quick, "pose {i}: a quarter of the tolerance is clear");
+            for i in 0..400 {
+                let q: Vec<f64> = (0..arm.dof()).map(|_| next() - 0.5).collect();
+                arm.forward_kinematics(&mut data, &q).unwrap();
+                let at = data.frame_pose(tool).unwrap();
+                let dir = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+                let axis = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+                let (dp, da) = if i % 4 == 0 {
+                    (0.24 * tol, 0.24 * tol)
+                } else {
+                    (2.0 * tol * next(), 2.0 * tol * next())
+                };
+                let target = Isometry3::from_parts(
+                    Translation3::from(at.translation.vector + dir * dp),
+                    UnitQuaternion::from_scaled_axis(axis * da) * at.rotation,
+                );
+                let quick = solver.clearly_within(&arm, &data, &target);
+                let within = solver.within_tolerance(&arm, &data, &target).is_some();
+                assert!(
+                    !quick || within,
+                    "{file}, pose {i}: accepted quickly, refused exactly"
+                );
+                if i % 4 == 0 {
+                    assert!(
+                        quick,
+                        "{file}, pose {i}: a quarter of the tolerance is clear"
+                    );
+                }
+                clear += usize::from(quick);
+                exact += usize::from(within);
             }
-            clear += usize::from(quick);
-            exact += usize::from(within);
+            // Both outcomes occur among the others: the test sees the boundary.
+            assert!(
+                clear < exact && exact < 400,
+                "{file}: {clear} clear, {exact} within"
+            );
         }
-        // Both outcomes occur among the others: the test sees the boundary.
-        assert!(
-            clear < exact && exact < 400,
-            "{clear} clear, {exact} within"
-        );
     }
 }
