@@ -24,7 +24,7 @@ impl Line {
 
 /// The upper envelope of lines on ξ ∈ [0, 1], kept small by pruning the lines that are
 /// nowhere on top: memory is bounded by the envelope's size, not the trajectory's length.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Envelope {
     lines: Vec<Line>,
     /// The envelope of the last pruning at 0, at its breakpoints inside (0, 1) and at 1,
@@ -32,6 +32,20 @@ pub struct Envelope {
     /// (the envelope minus a line is convex and piecewise linear, with its kinks there),
     /// so it is never on top and is not kept.
     corners: Vec<(f64, f64)>,
+    /// The lowest of the corners: the envelope's minimum on [0, 1] (it is convex), so a
+    /// line whose ends are at or below it is below the envelope everywhere (−∞ before
+    /// the first pruning).
+    floor: f64,
+}
+
+impl Default for Envelope {
+    fn default() -> Self {
+        Envelope {
+            lines: Vec::new(),
+            corners: Vec::new(),
+            floor: f64::NEG_INFINITY,
+        }
+    }
 }
 
 /// Lines gathered before a pruning pass.
@@ -39,7 +53,10 @@ const PRUNE_AT: usize = 256;
 
 impl Envelope {
     fn push(&mut self, line: Line) {
-        if !self.corners.is_empty() && self.corners.iter().all(|&(x, u)| line.at(x) <= u) {
+        // The quick test first: most lines lie below the envelope's lowest point.
+        if line.intercept.max(line.at(1.0)) <= self.floor
+            || (!self.corners.is_empty() && self.corners.iter().all(|&(x, u)| line.at(x) <= u))
+        {
             return;
         }
         self.lines.push(line);
@@ -105,6 +122,11 @@ impl Envelope {
             .chain(std::iter::once(1.0))
             .map(|x| (x, top(x)))
             .collect();
+        self.floor = self
+            .corners
+            .iter()
+            .map(|&(_, u)| u)
+            .fold(f64::INFINITY, f64::min);
         *lines = kept;
     }
 
