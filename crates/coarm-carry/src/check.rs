@@ -15,6 +15,12 @@ use coarm_scene::Scene;
 /// matters is many orders above.
 pub const RATE_NOISE: f64 = 1e-12;
 
+/// Joint torques below this (N·m or N) are rounding noise of a joint that carries
+/// nothing (a vertical axis under vertical loads, a wrist roll whose axis the load's line
+/// of action crosses): 4e-11 at most in the shipped scenes, and the weakest drive that
+/// matters is many orders above.
+pub const TORQUE_NOISE: f64 = 1e-9;
+
 /// A peak value and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Peak {
@@ -141,10 +147,12 @@ impl JointReport {
 
     /// Adds the joint's position, rate and torque at time `t`.
     fn add(&mut self, q: f64, qd: f64, tau: f64, t: f64) {
-        self.torque.keep_max(tau.abs(), t);
-        // A joint that does not move has rates of rounding noise (~1e-16): its peak is 0
-        // at the first sample, not at whichever sample the noise was largest.
-        let rate = if qd.abs() < RATE_NOISE { 0.0 } else { qd.abs() };
+        // A joint that carries nothing, or does not move, has torques or rates of rounding
+        // noise: its peak is 0 at the first sample, not at whichever sample the noise was
+        // largest.
+        let above = |x: f64, noise: f64| if x.abs() < noise { 0.0 } else { x.abs() };
+        self.torque.keep_max(above(tau, TORQUE_NOISE), t);
+        let rate = above(qd, RATE_NOISE);
         self.rate.keep_max(rate, t);
         self.position_range = (self.position_range.0.min(q), self.position_range.1.max(q));
         if self.velocity_limit.is_some_and(|v| qd.abs() > v) {

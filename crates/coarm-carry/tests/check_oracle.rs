@@ -8,11 +8,11 @@
 #[path = "../benches/ring/mod.rs"]
 mod ring;
 
-use coarm_carry::check::{Peak, check};
+use coarm_carry::check::{JointReport, Peak, Report, check};
 use coarm_carry::singular::PLATEAU;
 use coarm_carry::xi::shares;
 use coarm_carry::{Rig, Run};
-use coarm_robot::nalgebra::{DMatrix, Matrix6xX};
+use coarm_robot::nalgebra::{DMatrix, DVector, Matrix6xX};
 use coarm_robot::parry3d_f64::shape::SharedShape;
 use coarm_robot::{Collider, PackagePath, rigid_with, shapes_overlap};
 use coarm_scene::Scene;
@@ -201,14 +201,15 @@ fn check_reports_the_minima_and_contacts_of_the_exhaustive_computation() {
     );
 }
 
-/// Each joint's peak rate is the largest |q̇| of a plain run, at its (first) time; a joint that
-/// does not move (every |q̇| below `RATE_NOISE`, rounding noise) peaks at 0 at the start
-/// rather than wherever the noise was largest. The paper's board has such joints (the
-/// PUMAs' waists and wrist rolls), so the case is exercised.
-#[test]
-fn peak_rates_are_the_runs_largest_and_still_joints_peak_at_zero_at_the_start() {
-    use coarm_carry::check::RATE_NOISE;
-    let mut still = 0;
+/// A scene's name, its start time, its check report and, per arm and joint, a run's
+/// largest |x| and its time.
+type PeakCase = (String, f64, Report, Vec<Vec<(f64, f64)>>);
+
+/// Every shipped scene's check report, with each joint's largest |x| over a plain run and
+/// its first time (on a plateau, equal within 1e-9 relative, the first, as documented),
+/// x the arm sample's entries that `pick` gives: the oracle of the peak tests below.
+fn reports_and_run_peaks(pick: impl Fn(&coarm_carry::ArmSample) -> &DVector<f64>) -> Vec<PeakCase> {
+    let mut out = Vec::new();
     for (name, scene) in scenes() {
         let rigs = coarm_carry::rigs(&scene).unwrap();
         let xi = shares(&scene, &rigs).unwrap().xi;
@@ -221,33 +222,65 @@ fn peak_rates_are_the_runs_largest_and_still_joints_peak_at_zero_at_the_start() 
         let mut run = Run::new(&scene, &rigs, &xi, dt).unwrap();
         while let Some(s) = run.next_sample().unwrap() {
             for (arm, peaks) in s.arms.iter().zip(&mut largest) {
-                for (qd, peak) in arm.qd.iter().zip(peaks.iter_mut()) {
-                    // On a plateau (equal within 1e-9, relative) the first time, as documented.
-                    if peak.1.is_nan() || qd.abs() > peak.0 * (1.0 + 1e-9) {
-                        *peak = (qd.abs(), s.object.t);
+                for (x, peak) in pick(arm).iter().zip(peaks.iter_mut()) {
+                    if peak.1.is_nan() || x.abs() > peak.0 * (1.0 + 1e-9) {
+                        *peak = (x.abs(), s.object.t);
                     }
                 }
             }
         }
-        let start = scene.trajectory.start();
-        for (arm, peaks) in report.arms.iter().zip(&largest) {
+        out.push((name, scene.trajectory.start(), report, largest));
+    }
+    out
+}
+
+/// Checks every joint's reported peak (`peak` of its report) against the run's: the same
+/// value and time, or 0 at the start where the run's largest is below `noise`. Returns
+/// how many joints were below it.
+fn check_peaks(cases: &[PeakCase], noise: f64, peak: impl Fn(&JointReport) -> Peak) -> usize {
+    let mut below = 0;
+    for (name, start, report, largest) in cases {
+        for (arm, peaks) in report.arms.iter().zip(largest) {
             for (joint, &(value, t)) in arm.joints.iter().zip(peaks) {
                 let what = format!("{name} {} {}", arm.name, joint.name);
-                if value < RATE_NOISE {
-                    still += 1;
-                    assert_eq!((joint.rate.value, joint.rate.t), (0.0, start), "{what}");
+                let reported = peak(joint);
+                if value < noise {
+                    below += 1;
+                    assert_eq!((reported.value, reported.t), (0.0, *start), "{what}");
                 } else {
-                    assert!((joint.rate.value - value).abs() <= 1e-9 * value, "{what}");
+                    assert!((reported.value - value).abs() <= 1e-9 * value, "{what}");
                     assert!(
-                        (joint.rate.t - t).abs() < 1e-12,
+                        (reported.t - t).abs() < 1e-12,
                         "{what}: {} vs {t}",
-                        joint.rate.t
+                        reported.t
                     );
                 }
             }
         }
     }
+    below
+}
+
+/// Each joint's peak rate is the largest |q̇| of a plain run, at its (first) time; a joint that
+/// does not move (every |q̇| below `RATE_NOISE`, rounding noise) peaks at 0 at the start
+/// rather than wherever the noise was largest. The paper's board has such joints (the
+/// PUMAs' waists and wrist rolls), so the case is exercised.
+#[test]
+fn peak_rates_are_the_runs_largest_and_still_joints_peak_at_zero_at_the_start() {
+    let cases = reports_and_run_peaks(|arm| &arm.qd);
+    let still = check_peaks(&cases, coarm_carry::check::RATE_NOISE, |j| j.rate);
     assert!(still > 0, "no joint stood still");
+}
+
+/// Each joint's peak torque is the largest |τ| of a plain run, at its (first) time; a joint
+/// that carries nothing (every |τ| below `TORQUE_NOISE`, rounding noise) peaks at 0 at the
+/// start rather than wherever the noise was largest. The PUMAs' wrist rolls and the Adept
+/// One's turns on the paper's board are such joints, so the case is exercised.
+#[test]
+fn peak_torques_are_the_runs_largest_and_idle_joints_peak_at_zero_at_the_start() {
+    let cases = reports_and_run_peaks(|arm| &arm.tau);
+    let idle = check_peaks(&cases, coarm_carry::check::TORQUE_NOISE, |j| j.torque);
+    assert!(idle > 0, "no joint carried nothing");
 }
 
 /// A check with collision geometry from a cache (a sweep's rows, `check_with`) reports
