@@ -137,15 +137,16 @@ impl IkSolver {
         q_start: &[f64],
     ) -> Result<IkSolution, IkFailure> {
         let mut q = DVector::zeros(model.dof());
-        match self.without_search(model, data, target, q_start, q.as_mut_slice()) {
-            Some((position_error, orientation_error)) => Ok(IkSolution {
-                q,
-                iterations: 0,
-                position_error,
-                orientation_error,
-            }),
-            None => model.inverse_kinematics(data, self.frame, target, q_start, &self.options),
+        if !self.without_search(model, data, target, q_start, q.as_mut_slice()) {
+            return model.inverse_kinematics(data, self.frame, target, q_start, &self.options);
         }
+        let (position_error, orientation_error) = self.errors(model, data, target);
+        Ok(IkSolution {
+            q,
+            iterations: 0,
+            position_error,
+            orientation_error,
+        })
     }
 
     /// [`IkSolver::solve`] into `q` (of length dof), returning the iterations; allocates
@@ -172,11 +173,7 @@ impl IkSolver {
                 orientation_error: f64::NAN,
             });
         }
-        // The start's errors are not returned here: a clear acceptance needs no log or root.
-        let start_reaches = self.place_start(model, data, q_start, q)
-            && (self.clearly_within(model, data, target)
-                || self.within_tolerance(model, data, target).is_some());
-        if start_reaches || (self.closed_form_into(model, data, target, q_start, q)).is_some() {
+        if self.without_search(model, data, target, q_start, q) {
             return Ok(0);
         }
         let sol = model.inverse_kinematics(data, self.frame, target, q_start, &self.options)?;
@@ -184,8 +181,11 @@ impl IkSolver {
         Ok(sol.iterations)
     }
 
-    /// A solution into `q` without the numerical search, and its position and orientation
-    /// errors: the start itself if it already solves, else the closed form's.
+    /// Whether `q` holds a solution found without the numerical search (`data` then holds
+    /// its kinematics): the start itself, brought into the limits, if it already puts the
+    /// frame on `target` within the tolerances (the numerical solver's answer after no
+    /// iteration, bitwise; along a trajectory a well-predicted start often does), else the
+    /// closed form's. A clear acceptance of the start needs no rotation log or root.
     fn without_search(
         &self,
         model: &Model,
@@ -193,26 +193,11 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_start: &[f64],
         q: &mut [f64],
-    ) -> Option<(f64, f64)> {
-        self.start_solves(model, data, target, q_start, q)
-            .or_else(|| self.closed_form_into(model, data, target, q_start, q))
-    }
-
-    /// The errors of `q_start`, brought into the limits and copied into `q`, if it already
-    /// puts the frame on `target` within the tolerances: the numerical solver's answer after
-    /// no iteration, bitwise. Along a trajectory a well-predicted start often does.
-    fn start_solves(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        target: &Isometry3<f64>,
-        q_start: &[f64],
-        q: &mut [f64],
-    ) -> Option<(f64, f64)> {
-        if !self.place_start(model, data, q_start, q) {
-            return None;
-        }
-        self.within_tolerance(model, data, target)
+    ) -> bool {
+        let start_solves = self.place_start(model, data, q_start, q)
+            && (self.clearly_within(model, data, target)
+                || self.within_tolerance(model, data, target).is_some());
+        start_solves || (self.closed_form_into(model, data, target, q_start, q)).is_some()
     }
 
     /// `q_start` brought into the limits, into `q`, and its kinematics into `data`; false
@@ -263,18 +248,28 @@ impl IkSolver {
         cos > 0.5 && sin2 <= small * small
     }
 
-    /// The masked errors of the frame at the kinematics in `data` against `target`, if
-    /// within the tolerances.
+    /// The position and orientation errors of the frame at the kinematics in `data`
+    /// against `target`, on the task's rows.
+    fn errors(&self, model: &Model, data: &Data, target: &Isometry3<f64>) -> (f64, f64) {
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        let rot = target.rotation.to_rotation_matrix().into_inner();
+        norms(&masked_error(
+            &self.options.mask,
+            &rot,
+            &target.translation.vector,
+            &r,
+            &o,
+        ))
+    }
+
+    /// [`IkSolver::errors`], if within the tolerances.
     fn within_tolerance(
         &self,
         model: &Model,
         data: &Data,
         target: &Isometry3<f64>,
     ) -> Option<(f64, f64)> {
-        let (r, o) = model.frame_world(&data.kin, self.frame.0);
-        let rot = target.rotation.to_rotation_matrix().into_inner();
-        let e = masked_error(&self.options.mask, &rot, &target.translation.vector, &r, &o);
-        let (pe, oe) = norms(&e);
+        let (pe, oe) = self.errors(model, data, target);
         (pe <= self.options.position_tolerance && oe <= self.options.orientation_tolerance)
             .then_some((pe, oe))
     }
