@@ -654,21 +654,19 @@ pub(crate) mod tests {
         let mut storage = TaskStorage::default();
         let mut x = DVector::zeros(6);
         let j = spherical_wrist(&o, &c, 0.0);
-        let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage)
-            .solve(&rhs, &mut x)
-            .value();
-        assert!(matches!(storage.0, TaskFactor::Wrist(_)));
-        let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
-            .lu()
-            .solve(&DVector::from_column_slice(rhs.as_slice()))
-            .unwrap();
-        assert!((&x - reference).amax() < 1e-12 && residual < 1e-12);
-        // Axis 6 a millimetre off the centre, or the wrong point: not split, still solved.
-        for (j, d) in [(spherical_wrist(&o, &c, 1e-3), d), (j.clone(), d * 1.01)] {
+        // Split at the centre; with axis 6 a millimetre off it, or at the wrong point, not
+        // split: all three solved as nalgebra's LU solves.
+        let cases = [
+            (j.clone(), d, true),
+            (spherical_wrist(&o, &c, 1e-3), d, false),
+            (j.clone(), d * 1.01, false),
+        ];
+        for (j, d, split) in cases {
             let residual = Task::new(&j, &[true; 6], Some(&d), &mut storage)
                 .solve(&rhs, &mut x)
                 .value();
-            assert!(matches!(storage.0, TaskFactor::Square(_)));
+            assert_eq!(matches!(storage.0, TaskFactor::Wrist(_)), split);
+            assert!(split || matches!(storage.0, TaskFactor::Square(_)));
             let reference = DMatrix::from_fn(6, 6, |r, k| j[(r, k)])
                 .lu()
                 .solve(&DVector::from_column_slice(rhs.as_slice()))
