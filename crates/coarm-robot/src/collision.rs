@@ -26,8 +26,6 @@ pub struct CollisionShape {
     /// A sphere holding the shape, in the link frame (parry's local bounding sphere
     /// placed by `origin`, its radius raised by a rounding margin).
     pub bound: Sphere,
-    /// The body the link frame is fixed to, and `bound`'s centre in that body's frame.
-    centre_in_body: (usize, Vector3<f64>),
 }
 
 /// A sphere: center and radius (m).
@@ -111,18 +109,13 @@ impl Collider {
             };
             for c in &link.collision {
                 match shape_of(c, urdf_dir, packages) {
-                    Ok((shape, origin)) => {
-                        let bound = Sphere::bounding(&shape, &origin);
-                        let at = &model.frames[frame.0].placement;
-                        collider.shapes.push(CollisionShape {
-                            link: link.name.clone(),
-                            frame,
-                            origin,
-                            bound,
-                            shape,
-                            centre_in_body: (at.body, at.pos + at.rot * bound.center),
-                        })
-                    }
+                    Ok((shape, origin)) => collider.shapes.push(CollisionShape {
+                        link: link.name.clone(),
+                        frame,
+                        origin,
+                        bound: Sphere::bounding(&shape, &origin),
+                        shape,
+                    }),
                     Err((filename, reason)) => collider.unchecked.push(UncheckedGeometry {
                         link: link.name.clone(),
                         filename: filename.to_string(),
@@ -152,16 +145,16 @@ impl Collider {
     pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
         out.clear();
         for s in &self.shapes {
-            let (body, centre) = &s.centre_in_body;
-            if s.frame.0 >= data.frames.len() || *body >= data.kin.pos.len() {
+            let Some(at) = data.frames.get(s.frame.0) else {
                 return Err(RobotError::UnknownFrame {
                     id: s.frame.0,
                     count: data.frames.len(),
                 });
-            }
+            };
             // Only the centre moves: the body's pose applied to the centre in the body.
+            let in_body = at.pos + at.rot * s.bound.center;
             out.push(Sphere {
-                center: data.kin.point(*body, centre),
+                center: data.kin.point(at.body, &in_body),
                 radius: s.bound.radius,
             });
         }

@@ -160,3 +160,43 @@ fn world_spheres_hold_every_shape_wherever_the_arm_is() {
         }
     }
 }
+
+/// A collider is shared by arms of one URDF with the same frames (a ring of one robot, the
+/// rows of a sweep), so it must not keep anything of the model it was read for beyond the
+/// frames: here it is read for a PUMA 560 with joint 2 locked at 0 and used with one
+/// locked at 1.2 rad, where the upper arm (link 2) sits elsewhere on the body it is fixed
+/// to. Its spheres are still parry's bounding spheres of the shapes as that model places
+/// them.
+#[test]
+fn a_collider_read_for_one_locked_value_places_its_spheres_for_another() {
+    let puma = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/puma560.urdf");
+    let chain = |value: f64| {
+        let spec = coarm_robot::ChainSpec {
+            root: None,
+            tool: "tool".to_string(),
+            locked: [("joint_2".to_string(), value)].into_iter().collect(),
+            lock: vec!["joint_2".to_string()],
+        };
+        Model::chain_from_urdf_file(&puma, &spec).unwrap()
+    };
+    let (read_for, used_with) = (chain(0.0), chain(1.2));
+    assert!(read_for.frame_names().eq(used_with.frame_names()));
+    let collider = Collider::from_urdf_file(&puma, &read_for, &PackagePath::default()).unwrap();
+    let mut data = used_with.new_data();
+    used_with
+        .forward_kinematics(&mut data, &[0.3, -0.4, -0.8, 0.2, 1.1])
+        .unwrap();
+    let (mut spheres, mut poses) = (Vec::new(), Vec::new());
+    collider.world_spheres(&data, &mut spheres).unwrap();
+    collider.world_poses(&data, &mut poses).unwrap();
+    let mut upper_arm = 0;
+    for ((s, pose), w) in collider.shapes.iter().zip(&poses).zip(&spheres) {
+        let parry = s
+            .shape
+            .compute_bounding_sphere(&coarm_robot::parry_pose(pose));
+        let c = Vector3::new(parry.center.x, parry.center.y, parry.center.z);
+        assert!((w.center - c).norm() < 1e-12, "{}", s.link);
+        upper_arm += usize::from(s.link == "link_2");
+    }
+    assert!(upper_arm > 0, "the link past the locked joint has a shape");
+}
