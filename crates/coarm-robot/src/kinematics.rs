@@ -290,10 +290,12 @@ impl Model {
 
     /// Bias acceleration J̇q̇ of a frame from its Jacobian `jac` at q (as
     /// [`Model::frame_jacobian`] gives it) and `qd`: [`Model::frame_bias_acceleration`]
-    /// without another pass over the bodies. `None` for a model with mimic joints (its
-    /// columns then sum several bodies') or a `qd` of another length.
+    /// without another pass over the bodies: (acceleration of the frame origin o, angular
+    /// acceleration) at q̈ = 0, world axes, linear rows first as in J. `None` for a model
+    /// with mimic joints (its columns then sum several bodies') or a `qd` of another
+    /// length.
     ///
-    /// Column i = (J_v,i, J_ω,i) of joint i moves with the body before it, which turns at
+    /// Column i = (J_v,i, J_ω,i) of joint i (axis z_i through p_i) moves with the body before it, which turns at
     /// ω_{i−1} = Σ_{k<i} J_ω,k q̇_k; the frame origin moves against joint i's axis at
     /// V_i + ω_{i−1} × (o − p_i), with V_i = Σ_{k≥i} J_v,k q̇_k. Differentiating
     /// (z_i × (o − p_i), z_i) with ż_i = ω_{i−1} × z_i, by Jacobi's identity,
