@@ -186,6 +186,8 @@ impl IkSolver {
     /// frame on `target` within the tolerances (the numerical solver's answer after no
     /// iteration, bitwise; along a trajectory a well-predicted start often does), else the
     /// closed form's. A clear acceptance of the start needs no rotation log or root.
+    // Inlined: a call here cost the per-sample IK about 70 instructions (callgrind).
+    #[inline(always)]
     fn without_search(
         &self,
         model: &Model,
