@@ -12,6 +12,10 @@ use nalgebra::{DVector, Isometry3, Matrix6xX, Translation3, Vector3, Vector6};
 /// Relative residual of J q̇ = V (and of the acceleration) above which an arm cannot follow.
 pub const MOTION_TOLERANCE: f64 = 1e-8;
 
+/// How many times the step before a step may be for the IK seed to be extrapolated over it
+/// ([`Work::advance_seed`]).
+const SEED_REACH: f64 = 4.0;
+
 /// What one arm does at one sample.
 #[derive(Debug, Clone)]
 pub struct ArmSample {
@@ -383,11 +387,19 @@ impl Work {
     /// q̈(s) ≈ q̈ + d₁ s + d₂ s (s + h₁), integrated twice over the step Δt,
     /// q + q̇ Δt + ½ q̈ Δt² + d₁ Δt³/6 + d₂ (Δt⁴/12 + h₁ Δt³/6), with h₁, h₂ the last two
     /// steps, d₁ = (q̈ − q̈₋₁)/h₁ and d₂ = (d₁ − (q̈₋₁ − q̈₋₂)/h₂)/(h₁ + h₂). A difference
-    /// is left out until its samples exist.
+    /// is left out until its samples exist. A step more than [`SEED_REACH`] times as long
+    /// as the one before (a run walked again from its start, a jump ahead) starts from q
+    /// itself, and the differences start again: extrapolated that far, the seed could lie
+    /// anywhere, and the IK end on another branch.
     fn advance_seed(&mut self, t: f64, previous: &ArmSample) {
         let dt = t - self.t_prev;
-        let half_dt2 = 0.5 * dt * dt;
         let (h1, h2) = (self.dt_before, self.dt_before2);
+        if h1.is_finite() && dt.abs() > SEED_REACH * h1.abs() {
+            self.q_guess.copy_from(&previous.q);
+            (self.dt_before, self.dt_before2) = (f64::NAN, f64::NAN);
+            return;
+        }
+        let half_dt2 = 0.5 * dt * dt;
         let first = h1 > 0.0;
         let second = first && h2 > 0.0;
         let (inv_h1, c1) = if first {

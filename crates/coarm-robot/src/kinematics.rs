@@ -302,26 +302,24 @@ impl Model {
     /// J̇_i = (ω_{i−1} × J_v,i + J_ω,i × V_i, ω_{i−1} × J_ω,i); a prismatic column (z_i, 0)
     /// gives (ω_{i−1} × z_i, 0), the same formula. Bodies are numbered parents first, so
     /// the columns come in the chain's order and those off the frame's chain are zero.
+    ///
+    /// Summed with a_i = J_ω,i q̇_i, b_i = J_v,i q̇_i and ω_i = ω_{i−1} + a_i: the terms
+    /// a_i × V_i = Σ_{k≥i} a_i × b_k regroup by k into ω_k × b_k, so
+    /// J̇q̇ = (Σ_i (ω_{i−1} + ω_i) × b_i, Σ_i ω_{i−1} × a_i), one pass and two cross
+    /// products per column.
     pub fn bias_from_jacobian(&self, jac: &Matrix6xX<f64>, qd: &[f64]) -> Option<Vector6<f64>> {
         if self.coupling.is_some() || qd.len() != jac.ncols() {
             return None;
         }
-        let columns = || jac.as_slice().chunks_exact(6).zip(qd);
-        let mut v = Vector3::zeros();
-        for (c, &x) in columns() {
-            v += Vector3::new(c[0], c[1], c[2]) * x;
-        }
         let (mut w, mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-        for (c, &x) in columns() {
-            let (jv, jw) = (
-                Vector3::new(c[0], c[1], c[2]),
-                Vector3::new(c[3], c[4], c[5]),
-            );
-            // Here v = V_i and w = ω_{i−1}.
-            lin += (w.cross(&jv) + jw.cross(&v)) * x;
-            ang += w.cross(&jw) * x;
-            v -= jv * x;
-            w += jw * x;
+        for (c, &x) in jac.as_slice().chunks_exact(6).zip(qd) {
+            let b = Vector3::new(c[0], c[1], c[2]) * x;
+            let a = Vector3::new(c[3], c[4], c[5]) * x;
+            // Here w = ω_{i−1}.
+            let next = w + a;
+            lin += (w + next).cross(&b);
+            ang += w.cross(&a);
+            w = next;
         }
         Some(Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
     }
