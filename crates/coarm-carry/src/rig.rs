@@ -141,19 +141,13 @@ impl Rig {
         q: &mut DVector<f64>,
     ) -> Result<(usize, Isometry3<f64>), CarryError> {
         let arm = || ArmRef::new(&self.name, &self.location);
-        let iterations = self
+        let (iterations, reached) = self
             .ik
             .solve_into(&self.model, data, target, q_start, q.as_mut_slice())
             .map_err(|failure| CarryError::Unreachable {
                 arm: arm(),
                 t,
                 failure: Box::new(failure),
-            })?;
-        let reached = data
-            .frame_pose(self.tool)
-            .map_err(|error| CarryError::Evaluation {
-                arm: self.name.clone(),
-                error: Box::new(error),
             })?;
         if self.orientation_checked_by_ik() {
             return Ok((iterations, reached));

@@ -106,12 +106,15 @@ impl TaskFactor {
         };
     }
 
-    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+    /// x for the packed right-hand side `b`, into `x` (zero below the joints). Written in
+    /// place, entry by entry: a solution stored in pairs and read back across them stalls.
+    #[inline]
+    fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
         match self {
-            TaskFactor::Square(lu) => lu.solve(b),
-            TaskFactor::Wrist(split) => split.solve(b),
-            TaskFactor::LeastNorm(a, c) => a.transpose() * c.solve(b),
-            TaskFactor::LeastSquares(a, c) => c.solve(&(a.transpose() * b)),
+            TaskFactor::Square(lu) => lu.solve(b, x),
+            TaskFactor::Wrist(split) => split.solve(b, x),
+            TaskFactor::LeastNorm(a, c) => *x = (a.transpose() * c.solve(b)).into(),
+            TaskFactor::LeastSquares(a, c) => *x = c.solve(&(a.transpose() * b)).into(),
         }
     }
 }
@@ -153,12 +156,12 @@ impl WristSplit {
         })
     }
 
-    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+    fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
         let (v, w): (Vector3<f64>, Vector3<f64>) =
             (b.fixed_rows::<3>(0).into(), b.fixed_rows::<3>(3).into());
         let x1 = self.a_inv * (v + w.cross(&self.d));
         let x2 = self.d_inv * (w - self.c * x1);
-        Vector6::new(x1.x, x1.y, x1.z, x2.x, x2.y, x2.z)
+        *x = [x1.x, x1.y, x1.z, x2.x, x2.y, x2.z];
     }
 }
 
@@ -278,19 +281,19 @@ impl SquareLu {
     }
 
     /// x with A x = b on the block (zero below it).
-    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+    fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
         match self.k {
-            6 => self.substitute::<6>(b),
-            5 => self.substitute::<5>(b),
-            4 => self.substitute::<4>(b),
-            3 => self.substitute::<3>(b),
-            2 => self.substitute::<2>(b),
-            _ => self.substitute::<1>(b),
+            6 => self.substitute::<6>(b, x),
+            5 => self.substitute::<5>(b, x),
+            4 => self.substitute::<4>(b, x),
+            3 => self.substitute::<3>(b, x),
+            2 => self.substitute::<2>(b, x),
+            _ => self.substitute::<1>(b, x),
         }
     }
 
     #[allow(clippy::needless_range_loop)]
-    fn substitute<const K: usize>(&self, b: &Vector6<f64>) -> Vector6<f64> {
+    fn substitute<const K: usize>(&self, b: &Vector6<f64>, out: &mut [f64; 6]) {
         let lu = &self.lu;
         let mut x = [0.0; 6];
         for i in 0..K {
@@ -311,7 +314,7 @@ impl SquareLu {
             }
             x[i] = v * lu[i][i];
         }
-        Vector6::from(x)
+        *out = x;
     }
 }
 
@@ -393,15 +396,23 @@ impl<'j> Task<'j> {
         let Some(factor) = &self.factor else {
             return solve_task_redundant(self.jac, rhs, self.mask, x);
         };
-        let solution = match self.rows {
-            (_, 6) => factor.solve(rhs),
-            (rows, k) => factor.solve(&Vector6::from_fn(
-                |i, _| if i < k { rhs[rows[i]] } else { 0.0 },
-            )),
+        let packed;
+        let b = match self.rows {
+            (_, 6) => rhs,
+            (rows, k) => {
+                packed = Vector6::from_fn(|i, _| if i < k { rhs[rows[i]] } else { 0.0 });
+                &packed
+            }
         };
-        // Entry by entry: a copy of a run-time length is a call to memcpy.
-        for (xi, &si) in x.as_mut_slice().iter_mut().zip(solution.as_slice()) {
-            *xi = si;
+        // Six joints: solved in place (through a copy of a run-time length, a memcpy call).
+        match <&mut [f64; 6]>::try_from(x.as_mut_slice()) {
+            Ok(six) => factor.solve(b, six),
+            Err(_) => {
+                let mut six = [0.0; 6];
+                factor.solve(b, &mut six);
+                let n = x.len();
+                x.as_mut_slice().copy_from_slice(&six[..n]);
+            }
         }
         residual(self.jac, x.as_slice(), rhs)
     }
@@ -712,7 +723,9 @@ pub(crate) mod tests {
         a[(0, 0)] = 0.0;
         let b = Vector6::new(0.3, -1.0, 0.2, 0.5, -0.7, 1.2);
         for k in [6, 4] {
-            let x = SquareLu::new(&a, k).unwrap().solve(&b);
+            let mut x = [0.0; 6];
+            SquareLu::new(&a, k).unwrap().solve(&b, &mut x);
+            let x = Vector6::from(x);
             let block = a.fixed_view::<6, 6>(0, 0).clone_owned();
             let reference = pad(block, k);
             let mut rhs = b;

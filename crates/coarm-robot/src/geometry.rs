@@ -3,16 +3,53 @@
 //! They are `#[inline]`: the kinematics, dynamics and IK loops call them and must not pay
 //! for a call.
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-/// An isometry from a rotation matrix and a translation.
+/// An isometry from a rotation matrix (orthonormal to rounding) and a translation.
+///
+/// The quaternion (w, x, y, z) is Shepperd's (*J. Guidance and Control* 1, 1978): the
+/// component read off the diagonal is the largest of 4w² = 1 + tr R, 4x² = 1 + r₀₀ − r₁₁
+/// − r₂₂ and their like (chosen as nalgebra's `from_rotation_matrix` chooses, so the sign
+/// is its), and that component k times the quaternion, 4 q_k q, has the off-diagonal sums
+/// and differences for its other entries. Normalising 4 q_k q takes one root and one
+/// division, and takes up the matrix's drift from orthonormal (~1e-16 after products).
 #[inline]
 pub(crate) fn to_isometry(r: &Matrix3<f64>, p: &Vector3<f64>) -> Isometry3<f64> {
-    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
-    // Renormalise: products of rotation matrices drift from orthonormal by ~1e-16.
+    let m = |i: usize, j: usize| r[(i, j)];
+    let (m00, m11, m22) = (m(0, 0), m(1, 1), m(2, 2));
+    let trace = m00 + m11 + m22;
+    let scaled = if trace > 0.0 {
+        Quaternion::new(
+            1.0 + trace,
+            m(2, 1) - m(1, 2),
+            m(0, 2) - m(2, 0),
+            m(1, 0) - m(0, 1),
+        )
+    } else if m00 > m11 && m00 > m22 {
+        Quaternion::new(
+            m(2, 1) - m(1, 2),
+            1.0 + m00 - m11 - m22,
+            m(0, 1) + m(1, 0),
+            m(0, 2) + m(2, 0),
+        )
+    } else if m11 > m22 {
+        Quaternion::new(
+            m(0, 2) - m(2, 0),
+            m(0, 1) + m(1, 0),
+            1.0 - m00 + m11 - m22,
+            m(1, 2) + m(2, 1),
+        )
+    } else {
+        Quaternion::new(
+            m(1, 0) - m(0, 1),
+            m(0, 2) + m(2, 0),
+            m(1, 2) + m(2, 1),
+            1.0 - m00 - m11 + m22,
+        )
+    };
     Isometry3::from_parts(
         Translation3::from(*p),
-        UnitQuaternion::new_normalize(q.into_inner()),
+        UnitQuaternion::new_unchecked(scaled * (1.0 / scaled.norm())),
     )
 }
 
@@ -72,7 +109,48 @@ pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Unit;
+    use nalgebra::{Rotation3, Unit};
+
+    /// Its quaternion is unit, turns as the matrix does, and has nalgebra's sign, for
+    /// rotations on every branch: small angles (w largest) and half turns about axes near
+    /// x, y and z (that component largest), and matrices drifted from orthonormal by 1e-16.
+    #[test]
+    fn the_isometry_of_a_rotation_matrix_turns_as_it_does() {
+        let p = Vector3::new(0.1, -0.2, 0.3);
+        let mut cases = 0;
+        for (axis, angles) in [
+            (Vector3::new(0.3, -0.8, 0.5), [0.0, 1e-9, 0.4, 1.5]),
+            (
+                Vector3::new(1.0, 0.1, -0.05),
+                [2.0, 3.0, 3.1, std::f64::consts::PI],
+            ),
+            (
+                Vector3::new(0.05, -1.0, 0.1),
+                [2.0, 3.0, 3.1, std::f64::consts::PI],
+            ),
+            (
+                Vector3::new(-0.1, 0.02, 1.0),
+                [2.0, 3.0, 3.1, std::f64::consts::PI],
+            ),
+        ] {
+            for angle in angles {
+                let rot = Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle);
+                for drift in [0.0, 1e-16] {
+                    let r = rot.matrix() * (1.0 + drift);
+                    let pose = to_isometry(&r, &p);
+                    let q = pose.rotation;
+                    assert!((q.norm() - 1.0).abs() < 1e-15, "{angle}");
+                    let turned = q.to_rotation_matrix().into_inner();
+                    assert!((turned - rot.matrix()).amax() < 1e-15, "{axis} {angle}");
+                    let theirs = UnitQuaternion::from_rotation_matrix(&rot);
+                    assert!((q.coords - theirs.coords).amax() < 1e-15, "{axis} {angle}");
+                    assert_eq!(pose.translation.vector, p);
+                    cases += 1;
+                }
+            }
+        }
+        assert_eq!(cases, 32);
+    }
 
     /// Against nalgebra's axis–angle construction, across the small-angle shortcut
     /// (θ < 1e-5), the series branch (θ < 1e-4), the general formula and near π.

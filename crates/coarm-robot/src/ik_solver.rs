@@ -2,10 +2,11 @@
 //! ([`crate::closed_form`]), the numerical solver ([`Model::inverse_kinematics`]) otherwise
 //! and wherever the closed form cannot decide.
 
-use nalgebra::{DVector, Isometry3, Vector3};
+use nalgebra::{DVector, Isometry3, Matrix3, Vector3};
 
 use crate::closed_form::ClosedForm;
 use crate::data::Data;
+use crate::geometry::to_isometry;
 use crate::ik::{IkFailure, IkFailureKind, IkOptions, IkSolution, masked_error, norms};
 use crate::model::{FrameId, Model};
 
@@ -137,10 +138,11 @@ impl IkSolver {
         q_start: &[f64],
     ) -> Result<IkSolution, IkFailure> {
         let mut q = DVector::zeros(model.dof());
-        if !self.without_search(model, data, target, q_start, q.as_mut_slice()) {
+        let Some((r, o)) = self.without_search(model, data, target, q_start, q.as_mut_slice())
+        else {
             return model.inverse_kinematics(data, self.frame, target, q_start, &self.options);
-        }
-        let (position_error, orientation_error) = self.errors(model, data, target);
+        };
+        let (position_error, orientation_error) = self.errors_at(target, &r, &o);
         Ok(IkSolution {
             q,
             iterations: 0,
@@ -149,9 +151,9 @@ impl IkSolver {
         })
     }
 
-    /// [`IkSolver::solve`] into `q` (of length dof), returning the iterations; allocates
-    /// nothing when the closed form solves. On failure the best configuration is in the
-    /// [`IkFailure`].
+    /// [`IkSolver::solve`] into `q` (of length dof), returning the iterations and the
+    /// frame's pose at `q` (world); allocates nothing when the closed form solves. On failure
+    /// the best configuration is in the [`IkFailure`].
     pub fn solve_into(
         &self,
         model: &Model,
@@ -159,7 +161,7 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_start: &[f64],
         q: &mut [f64],
-    ) -> Result<usize, IkFailure> {
+    ) -> Result<(usize, Isometry3<f64>), IkFailure> {
         let n = model.dof();
         if q.len() != n {
             return Err(IkFailure {
@@ -173,16 +175,18 @@ impl IkSolver {
                 orientation_error: f64::NAN,
             });
         }
-        if self.without_search(model, data, target, q_start, q) {
-            return Ok(0);
+        if let Some((r, o)) = self.without_search(model, data, target, q_start, q) {
+            return Ok((0, to_isometry(&r, &o)));
         }
         let sol = model.inverse_kinematics(data, self.frame, target, q_start, &self.options)?;
         q.copy_from_slice(sol.q.as_slice());
-        Ok(sol.iterations)
+        model.fk_bodies(&mut data.kin, q);
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        Ok((sol.iterations, to_isometry(&r, &o)))
     }
 
-    /// Whether `q` holds a solution found without the numerical search (`data` then holds
-    /// its kinematics): the start itself, brought into the limits, if it already puts the
+    /// The frame's world placement at `q` if `q` holds a solution found without the
+    /// numerical search (`data` then holds its kinematics): the start itself, brought into the limits, if it already puts the
     /// frame on `target` within the tolerances (the numerical solver's answer after no
     /// iteration, bitwise; along a trajectory a well-predicted start often does), else the
     /// closed form's. A clear acceptance of the start needs no rotation log or root.
@@ -195,11 +199,17 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_start: &[f64],
         q: &mut [f64],
-    ) -> bool {
-        let start_solves = self.place_start(model, data, q_start, q)
-            && (self.clearly_within(model, data, target)
-                || self.within_tolerance(model, data, target).is_some());
-        start_solves || (self.closed_form_into(model, data, target, q_start, q)).is_some()
+    ) -> Option<(Matrix3<f64>, Vector3<f64>)> {
+        if self.place_start(model, data, q_start, q) {
+            let (r, o) = model.frame_world(&data.kin, self.frame.0);
+            if self.clearly_within(target, &r, &o)
+                || self.within_tolerance(target, &r, &o).is_some()
+            {
+                return Some((r, o));
+            }
+        }
+        self.closed_form_into(model, data, target, q_start, q)?;
+        Some(model.frame_world(&data.kin, self.frame.0))
     }
 
     /// `q_start` brought into the limits, into `q`, and its kinematics into `data`; false
@@ -219,11 +229,11 @@ impl IkSolver {
     /// errors, without the rotation log and the roots. With E = R* Rᵀ of angle θ, the log
     /// is s θ / sin θ for s = vee(E − Eᵀ)/2, and cos θ = (tr E − 1)/2 > 1/2 bounds
     /// θ / sin θ below 1.21: so the task's rows of s within tol/4 put its rows of the log
-    /// within tol/2; and the task's rows of p* − p within tol/2. False says nothing.
-    fn clearly_within(&self, model: &Model, data: &Data, target: &Isometry3<f64>) -> bool {
+    /// within tol/2; and the task's rows of p* − p within tol/2. False says nothing. The
+    /// frame is at (`r`, `o`) in world.
+    fn clearly_within(&self, target: &Isometry3<f64>, r: &Matrix3<f64>, o: &Vector3<f64>) -> bool {
         let options = &self.options;
         let mask = &options.mask;
-        let (r, o) = model.frame_world(&data.kin, self.frame.0);
         let dp = target.translation.vector - o;
         let near = 0.5 * options.position_tolerance;
         if (0..3)
@@ -250,28 +260,27 @@ impl IkSolver {
         cos > 0.5 && sin2 <= small * small
     }
 
-    /// The position and orientation errors of the frame at the kinematics in `data`
-    /// against `target`, on the task's rows.
-    fn errors(&self, model: &Model, data: &Data, target: &Isometry3<f64>) -> (f64, f64) {
-        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+    /// The position and orientation errors of the frame, at (`r`, `o`) in world, against
+    /// `target`, on the task's rows.
+    fn errors_at(&self, target: &Isometry3<f64>, r: &Matrix3<f64>, o: &Vector3<f64>) -> (f64, f64) {
         let rot = target.rotation.to_rotation_matrix().into_inner();
         norms(&masked_error(
             &self.options.mask,
             &rot,
             &target.translation.vector,
-            &r,
-            &o,
+            r,
+            o,
         ))
     }
 
-    /// [`IkSolver::errors`], if within the tolerances.
+    /// [`IkSolver::errors_at`], if within the tolerances.
     fn within_tolerance(
         &self,
-        model: &Model,
-        data: &Data,
         target: &Isometry3<f64>,
+        r: &Matrix3<f64>,
+        o: &Vector3<f64>,
     ) -> Option<(f64, f64)> {
-        let (pe, oe) = self.errors(model, data, target);
+        let (pe, oe) = self.errors_at(target, r, o);
         (pe <= self.options.position_tolerance && oe <= self.options.orientation_tolerance)
             .then_some((pe, oe))
     }
@@ -313,7 +322,8 @@ impl IkSolver {
         }
         q.copy_from_slice(&best[..n]);
         model.fk_bodies(&mut data.kin, q);
-        self.within_tolerance(model, data, target)
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        self.within_tolerance(target, &r, &o)
     }
 }
 
@@ -361,8 +371,9 @@ mod tests {
                     Translation3::from(at.translation.vector + dir * dp),
                     UnitQuaternion::from_scaled_axis(axis * da) * at.rotation,
                 );
-                let quick = solver.clearly_within(&arm, &data, &target);
-                let within = solver.within_tolerance(&arm, &data, &target).is_some();
+                let (r, o) = arm.frame_world(&data.kin, tool.0);
+                let quick = solver.clearly_within(&target, &r, &o);
+                let within = solver.within_tolerance(&target, &r, &o).is_some();
                 assert!(
                     !quick || within,
                     "{file}, pose {i}: accepted quickly, refused exactly"
