@@ -84,9 +84,13 @@ struct Work {
     q_guess: DVector<f64>,
     /// Time of the previous sample.
     t_prev: f64,
-    /// q̈ of the sample before the previous one, and the step between them.
+    /// q̈ of the sample before the previous one, the step between them and its reciprocal
+    /// (divided at the end of the step before, off the next seed's path).
     qdd_before: DVector<f64>,
     dt_before: f64,
+    inv_dt_before: f64,
+    /// 1 / (h₁ + h₂), the span of the last two steps.
+    inv_span_before: f64,
     /// The divided difference of q̈ over the step before that one, (q̈₋₁ − q̈₋₂) / h₂,
     /// and that step h₂.
     dqdd_before: DVector<f64>,
@@ -153,6 +157,8 @@ impl<'c> Run<'c> {
                 t_prev: f64::NAN,
                 qdd_before: DVector::zeros(r.dof()),
                 dt_before: f64::NAN,
+                inv_dt_before: f64::NAN,
+                inv_span_before: f64::NAN,
                 dqdd_before: DVector::zeros(r.dof()),
                 dt_before2: f64::NAN,
                 seed_given: false,
@@ -402,13 +408,17 @@ impl Work {
         let half_dt2 = 0.5 * dt * dt;
         let first = h1 > 0.0;
         let second = first && h2 > 0.0;
+        let dt3 = dt * dt * dt;
         let (inv_h1, c1) = if first {
-            (1.0 / h1, dt * dt * dt / 6.0)
+            (self.inv_dt_before, dt3 * (1.0 / 6.0))
         } else {
             (0.0, 0.0)
         };
         let (inv_h12, c2) = if second {
-            (1.0 / (h1 + h2), dt * dt * dt * (dt / 12.0 + h1 / 6.0))
+            (
+                self.inv_span_before,
+                dt3 * (dt * (1.0 / 12.0) + h1 * (1.0 / 6.0)),
+            )
         } else {
             (0.0, 0.0)
         };
@@ -434,6 +444,8 @@ impl Work {
         }
         self.dt_before2 = if first { h1 } else { f64::NAN };
         self.dt_before = dt;
+        self.inv_dt_before = 1.0 / dt;
+        self.inv_span_before = 1.0 / (dt + h1);
     }
 }
 
