@@ -11,7 +11,7 @@
 use crate::run::evaluation;
 use crate::{ArmRef, CarryError, Rig, Sample};
 use coarm_robot::parry3d_f64::shape::SharedShape;
-use coarm_robot::{Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
+use coarm_robot::{BodySpheres, Collider, Data, PackagePath, Sphere, rigid_with, shapes_intersect};
 use coarm_scene::Scene;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use std::path::{Path, PathBuf};
@@ -32,6 +32,8 @@ pub struct Contact {
 
 struct ArmShapes {
     collider: Collider,
+    /// Its bounding spheres in the bodies of this arm's model (found at the first sample).
+    in_bodies: Option<BodySpheres>,
     /// Per shape: moves with the tool (may touch the object).
     holds: Vec<bool>,
     /// Per shape: carried by a joint of the arm (not fixed to its base).
@@ -308,6 +310,7 @@ impl Collisions {
                     .map(|u| format!("{} {u}", rig.name)),
             );
             arms.push(ArmShapes {
+                in_bodies: None,
                 spheres: Vec::with_capacity(collider.shapes.len()),
                 collider,
                 holds,
@@ -355,9 +358,16 @@ impl Collisions {
     ) -> Result<(), CarryError> {
         let t = sample.object.t;
         for (i, (a, rig)) in self.arms.iter_mut().zip(rigs).enumerate() {
-            a.collider
-                .world_spheres(kinematics(i), &mut a.spheres)
-                .map_err(|e| evaluation(rig, e))?;
+            let data = kinematics(i);
+            if a.in_bodies.is_none() {
+                a.in_bodies = Some(
+                    a.collider
+                        .body_spheres(data)
+                        .map_err(|e| evaluation(rig, e))?,
+                );
+            }
+            let in_bodies = a.in_bodies.as_ref().expect("set just above");
+            (in_bodies.place(data, &mut a.spheres)).map_err(|e| evaluation(rig, e))?;
             a.whole_fresh = false;
             a.advance();
         }

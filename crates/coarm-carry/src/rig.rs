@@ -1,7 +1,9 @@
 //! An arm of the scene with its robot model loaded and its grasp frame located.
 
 use crate::{ArmRef, CarryError};
-use coarm_robot::{ChainSpec, Data, Drive, FrameId, IkOptions, IkSolver, Model, RobotError};
+use coarm_robot::{
+    ChainSpec, Data, Drive, FrameId, IkOptions, IkReached, IkSolver, Model, RobotError,
+};
 use coarm_scene::{Arm, ArmRobot, Location};
 use nalgebra::{DVector, Isometry3, UnitQuaternion, Vector3};
 
@@ -115,8 +117,8 @@ impl Rig {
     }
 
     /// Joint positions that put grasp frame e_i at `grasp` (world), by IK from `q_start`,
-    /// into `q`; returns the IK iterations (0 for the closed form) and the tool pose they
-    /// give (`data` holds their kinematics). Allocates nothing when the closed form solves.
+    /// into `q`; returns what the IK found: its iterations (0 for the closed form) and the
+    /// tool pose they give (`data` holds their kinematics). Allocates nothing when the closed form solves.
     /// A masked IK (fewer than 6 joints) leaves rows free: the orientation they leave is
     /// checked too, so a SCARA asked to tilt its tool is told it cannot follow.
     pub fn reach(
@@ -126,7 +128,7 @@ impl Rig {
         q_start: &[f64],
         t: f64,
         q: &mut DVector<f64>,
-    ) -> Result<(usize, Isometry3<f64>), CarryError> {
+    ) -> Result<IkReached, CarryError> {
         let target = grasp * self.tool_offset.inverse();
         self.reach_tool(data, &target, q_start, t, q)
     }
@@ -139,9 +141,9 @@ impl Rig {
         q_start: &[f64],
         t: f64,
         q: &mut DVector<f64>,
-    ) -> Result<(usize, Isometry3<f64>), CarryError> {
+    ) -> Result<IkReached, CarryError> {
         let arm = || ArmRef::new(&self.name, &self.location);
-        let (iterations, reached) = self
+        let reached = self
             .ik
             .solve_into(&self.model, data, target, q_start, q.as_mut_slice())
             .map_err(|failure| CarryError::Unreachable {
@@ -150,12 +152,13 @@ impl Rig {
                 failure: Box::new(failure),
             })?;
         if self.orientation_checked_by_ik() {
-            return Ok((iterations, reached));
+            return Ok(reached);
         }
-        if clearly_within_angle(&reached.rotation, &target.rotation, ORIENTATION_TOLERANCE) {
-            return Ok((iterations, reached));
+        let rotation = &reached.pose.rotation;
+        if clearly_within_angle(rotation, &target.rotation, ORIENTATION_TOLERANCE) {
+            return Ok(reached);
         }
-        let tilt = reached.rotation.angle_to(&target.rotation);
+        let tilt = rotation.angle_to(&target.rotation);
         if tilt > ORIENTATION_TOLERANCE {
             return Err(CarryError::CannotFollow {
                 arm: arm(),
@@ -164,7 +167,7 @@ impl Rig {
                 residual: tilt,
             });
         }
-        Ok((iterations, reached))
+        Ok(reached)
     }
 
     /// Whether a solution of the IK already holds the orientation within

@@ -97,6 +97,11 @@ struct Work {
     dt_before2: f64,
     /// The seed was given for the next step ([`Run::start_next_from`]): no prediction.
     seed_given: bool,
+    /// The IK took its start with errors near its tolerances: `correction`, J⁻¹ times
+    /// the pose error at this sample, is added to the next seed (else a seed predicted
+    /// from this q keeps the error, sample after sample).
+    off_target: bool,
+    correction: DVector<f64>,
 }
 
 /// A streaming evaluation of a carry: memory stays constant along the trajectory.
@@ -162,6 +167,8 @@ impl<'c> Run<'c> {
                 dqdd_before: DVector::zeros(r.dof()),
                 dt_before2: f64::NAN,
                 seed_given: false,
+                off_target: false,
+                correction: DVector::zeros(r.dof()),
             })
             .collect();
         Ok(Run {
@@ -282,7 +289,7 @@ impl<'c> Run<'c> {
             out.ik_iterations = at.ik_iterations;
             out.ik_failure.clone_from(&at.ik_failure);
             let w = &mut self.work[i];
-            follow_grasp(rig, w, out, state)?;
+            follow_grasp(rig, w, out, state, None)?;
             load_arm(
                 rig,
                 w,
@@ -370,12 +377,14 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
     }
     w.seed_given = false;
     w.t_prev = s.t;
-    reach_grasp(rig, w, out, &(s.pose() * x.tool), s.t, x.first)?;
+    let target = s.pose() * x.tool;
+    w.off_target = false;
+    reach_grasp(rig, w, out, &target, s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;
     rig.model
         .frame_jacobian(&mut w.data, out.q.as_slice(), rig.tool, &mut w.jac)
         .map_err(|e| evaluation(rig, e))?;
-    follow_grasp(rig, w, out, s)?;
+    follow_grasp(rig, w, out, s, w.off_target.then_some(&target))?;
     load_arm(rig, w, out, &x)
 }
 
@@ -403,6 +412,7 @@ impl Work {
         if h1.is_finite() && dt.abs() > SEED_REACH * h1.abs() {
             self.q_guess.copy_from(&previous.q);
             (self.dt_before, self.dt_before2) = (f64::NAN, f64::NAN);
+            self.correct_seed();
             return;
         }
         let half_dt2 = 0.5 * dt * dt;
@@ -446,6 +456,14 @@ impl Work {
         self.dt_before = dt;
         self.inv_dt_before = 1.0 / dt;
         self.inv_span_before = 1.0 / (dt + h1);
+        self.correct_seed();
+    }
+
+    /// Adds the correction of a start the IK took near its tolerances to the seed.
+    fn correct_seed(&mut self) {
+        if self.off_target {
+            self.q_guess += &self.correction;
+        }
     }
 }
 
@@ -462,10 +480,11 @@ fn reach_grasp(
     first: bool,
 ) -> Result<(), CarryError> {
     match rig.reach_tool(&mut w.data, target, w.q_guess.as_slice(), t, &mut out.q) {
-        Ok((iterations, tool)) => {
-            out.ik_iterations = iterations;
+        Ok(reached) => {
+            out.ik_iterations = reached.iterations;
             out.ik_failure = None;
-            out.tool_pose = tool;
+            out.tool_pose = reached.pose;
+            w.off_target = reached.start_near_tolerance;
         }
         Err(CarryError::Unreachable { failure, .. })
             if !first && !matches!(failure.kind, IkFailureKind::InvalidInput(_)) =>
@@ -490,12 +509,15 @@ fn reach_grasp(
 }
 
 /// q̇ and q̈ that move the tool origin with the object (`w.jac` at `out.q`):
-/// v = v_c + ω × r, a = a_c + ω̇ × r + ω × (ω × r), J q̇ = V, J q̈ = A − J̇ q̇.
+/// v = v_c + ω × r, a = a_c + ω̇ × r + ω × (ω × r), J q̇ = V, J q̈ = A − J̇ q̇. With a
+/// `target` the tool missed by its IK's tolerance, also the next seed's correction
+/// J δq = (p* − p, log(R* Rᵀ)), the first-order step onto it.
 fn follow_grasp(
     rig: &Rig,
     w: &mut Work,
     out: &mut ArmSample,
     s: &ObjectState,
+    target: Option<&Isometry3<f64>>,
 ) -> Result<(), CarryError> {
     let r = out.tool_pose.translation.vector - s.position;
     let (omega, alpha) = (s.angular_velocity, s.angular_acceleration);
@@ -508,6 +530,12 @@ fn follow_grasp(
     };
     let wrist = rig.wrist_centre.map(|c| out.tool_pose.rotation * c);
     let task = Task::new(&w.jac, &rig.ik.options().mask, wrist.as_ref(), &mut w.task);
+    if let Some(target) = target {
+        let dp = target.translation.vector - out.tool_pose.translation.vector;
+        let turn = (target.rotation * out.tool_pose.rotation.inverse()).scaled_axis();
+        // Exact to rounding on the task's rows: what remains is the error's own size squared.
+        task.solve(&stack(&dp, &turn), &mut w.correction);
+    }
     let residual = task.solve(&twist, &mut out.qd);
     if residual.exceeds(MOTION_TOLERANCE * (1.0 + twist.norm())) && out.ik_failure.is_none() {
         return Err(cannot(

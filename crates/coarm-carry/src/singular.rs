@@ -16,6 +16,7 @@
 //! difference of matrices.
 
 use crate::check::Peak;
+use crate::task::SquareLu;
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
 
 /// Relative plateau of the running minimum: a value must be below the minimum by more
@@ -38,12 +39,17 @@ fn gram(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
     let n = jac.ncols();
     let size = k.min(n);
     if k == 6 && n >= 6 {
-        // Every row: J Jᵀ as a sum of the columns' outer products (no allocation).
-        let mut g = Matrix6::zeros();
-        for c in jac.column_iter() {
-            g.ger(1.0, &c, &c, 1.0);
+        // Every row: J Jᵀ as a sum of the columns' outer products (no allocation), its
+        // lower triangle accumulated and mirrored.
+        let mut g = [[0.0; 6]; 6];
+        for c in jac.as_slice().chunks_exact(6) {
+            for (i, row) in g.iter_mut().enumerate() {
+                for (j, x) in row.iter_mut().enumerate().take(i + 1) {
+                    *x += c[i] * c[j];
+                }
+            }
         }
-        return (g, 6);
+        return (Matrix6::from_fn(|i, j| g[i.max(j)][i.min(j)]), 6);
     }
     let mut g = Matrix6::zeros();
     for i in 0..size {
@@ -100,9 +106,12 @@ fn rayleigh_smallest(g: &Matrix6<f64>, v: &mut Vector6<f64>) -> Option<f64> {
             return above(g, rho - residual - eta).then_some(rho);
         }
         // (G − ρI) y = v; an exactly singular shift means ρ is an eigenvalue already.
-        let Some(y) = (g - Matrix6::identity() * rho).lu().solve(v) else {
+        let Some(lu) = SquareLu::new(&(g - Matrix6::identity() * rho), 6) else {
             return above(g, rho - residual - eta).then_some(rho);
         };
+        let mut y = [0.0; 6];
+        lu.solve(v, &mut y);
+        let y = Vector6::from(y);
         let ny = y.norm();
         if !(ny > 0.0 && ny.is_finite()) {
             return above(g, rho - residual - eta).then_some(rho);

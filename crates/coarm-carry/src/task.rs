@@ -55,7 +55,7 @@ enum TaskFactor {
 
 impl TaskFactor {
     /// Factors the task rows `rows` (k of them) of `jac` (n ≤ 6 columns) into `self`: a
-    /// square factor is written in place (no 300-byte move per sample).
+    /// square or split factor is written in place (no 300-byte move per sample).
     fn refactor(
         &mut self,
         jac: &Matrix6xX<f64>,
@@ -64,11 +64,16 @@ impl TaskFactor {
         wrist: Option<&Vector3<f64>>,
     ) {
         let n = jac.ncols();
-        if let (Some(d), 6, 6) = (wrist, k, n)
-            && let Some(split) = WristSplit::new(jac, d)
-        {
-            *self = TaskFactor::Wrist(split);
-            return;
+        if let (Some(d), 6, 6) = (wrist, k, n) {
+            if !matches!(self, TaskFactor::Wrist(_)) {
+                *self = TaskFactor::Wrist(WristSplit::EMPTY);
+            }
+            let TaskFactor::Wrist(split) = self else {
+                unreachable!("set just above")
+            };
+            if split.refactor(jac, d) {
+                return;
+            }
         }
         if k == n {
             let cols = jac.as_slice();
@@ -137,23 +142,37 @@ struct WristSplit {
 }
 
 impl WristSplit {
-    /// The split of `jac` (6 × 6, at the tool origin) at the offset `d`; `None` where the
-    /// wrist joints move the point (it is not their centre) or a block is singular.
-    fn new(jac: &Matrix6xX<f64>, d: &Vector3<f64>) -> Option<WristSplit> {
+    /// Storage before the first factorisation.
+    const EMPTY: WristSplit = WristSplit {
+        d: Vector3::new(0.0, 0.0, 0.0),
+        a_inv: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        c: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        d_inv: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// Overwrites `self` with the split of `jac` (6 × 6, at the tool origin) at the offset
+    /// `d`; false (and `self` undefined) where the wrist joints move the point (it is not
+    /// their centre) or a block is singular.
+    fn refactor(&mut self, jac: &Matrix6xX<f64>, d: &Vector3<f64>) -> bool {
         let cols = jac.as_slice();
         let angular = |j: usize| Vector3::from_column_slice(&cols[6 * j + 3..6 * j + 6]);
         // Column j's velocity of the point c: v_j + ω_j × d.
         let at_centre =
             |j: usize| Vector3::from_column_slice(&cols[6 * j..6 * j + 3]) + angular(j).cross(d);
         if (3..6).any(|j| at_centre(j).amax() > WRIST_TOLERANCE) {
-            return None;
+            return false;
         }
-        Some(WristSplit {
-            d: *d,
-            a_inv: inverse_of_columns(&at_centre(0), &at_centre(1), &at_centre(2))?,
-            c: Matrix3::from_columns(&[angular(0), angular(1), angular(2)]),
-            d_inv: inverse_of_columns(&angular(3), &angular(4), &angular(5))?,
-        })
+        let (Some(a_inv), Some(d_inv)) = (
+            inverse_of_columns(&at_centre(0), &at_centre(1), &at_centre(2)),
+            inverse_of_columns(&angular(3), &angular(4), &angular(5)),
+        ) else {
+            return false;
+        };
+        self.d = *d;
+        self.a_inv = a_inv;
+        self.c = Matrix3::from_columns(&[angular(0), angular(1), angular(2)]);
+        self.d_inv = d_inv;
+        true
     }
 
     fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
@@ -190,7 +209,8 @@ fn inverse_of_columns(
 /// top left of a 6 × 6 matrix, on the stack (Golub & Van Loan, *Matrix Computations*,
 /// 4th ed., Algorithm 3.4.1); only the block is touched, so a 4-joint task costs a 4 × 4.
 /// The block's rows are kept as arrays and the pivots as reciprocals: a solve multiplies.
-struct SquareLu {
+/// Also the inverse iteration's solver of [`crate::singular`].
+pub(crate) struct SquareLu {
     /// Row i of L \ U (L's unit diagonal left out; U's diagonal holds 1 / u_ii).
     lu: [[f64; 6]; 6],
     /// Row i of P A is row `perm[i]` of A.
@@ -207,8 +227,7 @@ impl SquareLu {
     };
 
     /// `None` if a pivot is exactly zero (A singular), as `nalgebra::LU::is_invertible`.
-    #[cfg(test)]
-    fn new(a: &Matrix6<f64>, k: usize) -> Option<Self> {
+    pub(crate) fn new(a: &Matrix6<f64>, k: usize) -> Option<Self> {
         let mut lu = Self::EMPTY;
         lu.refactor(k, |i, j| a[(i, j)]).then_some(lu)
     }
@@ -281,7 +300,7 @@ impl SquareLu {
     }
 
     /// x with A x = b on the block (zero below it).
-    fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
+    pub(crate) fn solve(&self, b: &Vector6<f64>, x: &mut [f64; 6]) {
         match self.k {
             6 => self.substitute::<6>(b, x),
             5 => self.substitute::<5>(b, x),
@@ -441,12 +460,9 @@ fn residual(jac: &Matrix6xX<f64>, x: &[f64], rhs: &Vector6<f64>) -> Residual {
             *ri += j * xc;
         }
     }
-    Residual(
-        r.iter()
-            .zip(rhs.iter())
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum(),
-    )
+    // Summed in pairs: three short chains of additions, not one of six.
+    let e = |i: usize| (r[i] - rhs[i]) * (r[i] - rhs[i]);
+    Residual((e(0) + e(1)) + (e(2) + e(3)) + (e(4) + e(5)))
 }
 
 /// [`Task::solve`] for more than 6 joints: the least-norm solution (allocates).

@@ -201,7 +201,9 @@ impl ArmEvidence {
             let Some(limit) = limit else {
                 continue;
             };
-            let (a, b) = (a / limit, b / limit);
+            // Reciprocals, each shared by a pair of quotients: two divisions per joint, not four.
+            let scale = 1.0 / limit;
+            let (a, b) = (a * scale, b * scale);
             self.envelope.push(Line {
                 slope: b,
                 intercept: a,
@@ -212,12 +214,13 @@ impl ArmEvidence {
             });
             // -1 ≤ a + λ b ≤ 1.
             let (lo, hi) = &mut self.lambda;
+            let per = 1.0 / b;
             if b > 0.0 {
-                *hi = hi.min((1.0 - a) / b);
-                *lo = lo.max((-1.0 - a) / b);
+                *hi = hi.min((1.0 - a) * per);
+                *lo = lo.max((-1.0 - a) * per);
             } else if b < 0.0 {
-                *hi = hi.min((-1.0 - a) / b);
-                *lo = lo.max((1.0 - a) / b);
+                *hi = hi.min((-1.0 - a) * per);
+                *lo = lo.max((1.0 - a) * per);
             } else if a.abs() > 1.0 {
                 *hi = f64::NEG_INFINITY;
             }

@@ -143,7 +143,16 @@ impl Collider {
     /// World bounding spheres of every shape, from the forward kinematics held in `data`
     /// (one rotation and translation each: no pose is built).
     pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
-        out.clear();
+        self.body_spheres(data)?.place(data, out)
+    }
+
+    /// Every shape's bounding sphere in the body that carries it, for the model `data` was
+    /// made for: fixed for that model (its frames' placements on their bodies), so a run
+    /// of one model finds them once and places them at each sample with
+    /// [`BodySpheres::place`]. Another model with the same frames may carry them elsewhere
+    /// (a joint locked at another value): the collider itself keeps them in their links.
+    pub fn body_spheres(&self, data: &Data) -> Result<BodySpheres, RobotError> {
+        let mut spheres = Vec::with_capacity(self.shapes.len());
         for s in &self.shapes {
             let Some(at) = data.frames.get(s.frame.0) else {
                 return Err(RobotError::UnknownFrame {
@@ -151,20 +160,43 @@ impl Collider {
                     count: data.frames.len(),
                 });
             };
-            // Only the centre moves: the body's pose applied to the centre in the body.
-            let in_body = at.pos + at.rot * s.bound.center;
-            out.push(Sphere {
-                center: data.kin.point(at.body, &in_body),
-                radius: s.bound.radius,
-            });
+            spheres.push((at.body, at.pos + at.rot * s.bound.center, s.bound.radius));
         }
-        Ok(())
+        Ok(BodySpheres {
+            model_id: data.model_id,
+            spheres,
+        })
     }
 
     /// World pose of shape `k`, from the forward kinematics held in `data`.
     pub fn world_pose(&self, data: &Data, k: usize) -> Result<Isometry3<f64>, RobotError> {
         let s = &self.shapes[k];
         Ok(data.frame_pose(s.frame)? * s.origin)
+    }
+}
+
+/// A collider's bounding spheres held in the bodies of one model
+/// ([`Collider::body_spheres`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySpheres {
+    model_id: u64,
+    /// Per shape: its body, its sphere's centre in the body, its radius.
+    spheres: Vec<(usize, Vector3<f64>, f64)>,
+}
+
+impl BodySpheres {
+    /// The world spheres at the forward kinematics held in `data` (made by the same model),
+    /// into `out`: only the centres move, each by its body's pose.
+    pub fn place(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
+        if data.model_id != self.model_id {
+            return Err(RobotError::DataMismatch);
+        }
+        out.clear();
+        out.extend(self.spheres.iter().map(|&(body, c, radius)| Sphere {
+            center: data.kin.point(body, &c),
+            radius,
+        }));
+        Ok(())
     }
 }
 

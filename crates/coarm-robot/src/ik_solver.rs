@@ -102,6 +102,18 @@ impl Model {
     }
 }
 
+/// What [`IkSolver::solve_into`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkReached {
+    /// Iterations of the numerical search: 0 where the start or the closed form solved.
+    pub iterations: usize,
+    /// The frame's pose at the solution (world).
+    pub pose: Isometry3<f64>,
+    /// The solution is the start, taken with its errors within the tolerances but not
+    /// clearly within half of them: what it is off by stays in a start predicted from it.
+    pub start_near_tolerance: bool,
+}
+
 impl IkSolver {
     /// The same solver without its closed form: the numerical solver alone, the closed
     /// form's oracle.
@@ -138,7 +150,7 @@ impl IkSolver {
         q_start: &[f64],
     ) -> Result<IkSolution, IkFailure> {
         let mut q = DVector::zeros(model.dof());
-        let Some((r, o)) = self.without_search(model, data, target, q_start, q.as_mut_slice())
+        let Some((r, o, _)) = self.without_search(model, data, target, q_start, q.as_mut_slice())
         else {
             return model.inverse_kinematics(data, self.frame, target, q_start, &self.options);
         };
@@ -152,8 +164,8 @@ impl IkSolver {
     }
 
     /// [`IkSolver::solve`] into `q` (of length dof), returning the iterations and the
-    /// frame's pose at `q` (world); allocates nothing when the closed form solves. On failure
-    /// the best configuration is in the [`IkFailure`].
+    /// frame's pose at `q` ([`IkReached`]); allocates nothing when the closed form solves.
+    /// On failure the best configuration is in the [`IkFailure`].
     pub fn solve_into(
         &self,
         model: &Model,
@@ -161,7 +173,7 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_start: &[f64],
         q: &mut [f64],
-    ) -> Result<(usize, Isometry3<f64>), IkFailure> {
+    ) -> Result<IkReached, IkFailure> {
         let n = model.dof();
         if q.len() != n {
             return Err(IkFailure {
@@ -175,18 +187,29 @@ impl IkSolver {
                 orientation_error: f64::NAN,
             });
         }
-        if let Some((r, o)) = self.without_search(model, data, target, q_start, q) {
-            return Ok((0, to_isometry(&r, &o)));
+        if let Some((r, o, start_near_tolerance)) =
+            self.without_search(model, data, target, q_start, q)
+        {
+            return Ok(IkReached {
+                iterations: 0,
+                pose: to_isometry(&r, &o),
+                start_near_tolerance,
+            });
         }
         let sol = model.inverse_kinematics(data, self.frame, target, q_start, &self.options)?;
         q.copy_from_slice(sol.q.as_slice());
         model.fk_bodies(&mut data.kin, q);
         let (r, o) = model.frame_world(&data.kin, self.frame.0);
-        Ok((sol.iterations, to_isometry(&r, &o)))
+        Ok(IkReached {
+            iterations: sol.iterations,
+            pose: to_isometry(&r, &o),
+            start_near_tolerance: false,
+        })
     }
 
     /// The frame's world placement at `q` if `q` holds a solution found without the
-    /// numerical search (`data` then holds its kinematics): the start itself, brought into the limits, if it already puts the
+    /// numerical search (`data` then holds its kinematics), and whether it is the start
+    /// taken within the tolerances but not clearly: the start itself, brought into the limits, if it already puts the
     /// frame on `target` within the tolerances (the numerical solver's answer after no
     /// iteration, bitwise; along a trajectory a well-predicted start often does), else the
     /// closed form's. A clear acceptance of the start needs no rotation log or root.
@@ -199,17 +222,19 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_start: &[f64],
         q: &mut [f64],
-    ) -> Option<(Matrix3<f64>, Vector3<f64>)> {
+    ) -> Option<(Matrix3<f64>, Vector3<f64>, bool)> {
         if self.place_start(model, data, q_start, q) {
             let (r, o) = model.frame_world(&data.kin, self.frame.0);
-            if self.clearly_within(target, &r, &o)
-                || self.within_tolerance(target, &r, &o).is_some()
-            {
-                return Some((r, o));
+            if self.clearly_within(target, &r, &o) {
+                return Some((r, o, false));
+            }
+            if self.within_tolerance(target, &r, &o).is_some() {
+                return Some((r, o, true));
             }
         }
         self.closed_form_into(model, data, target, q_start, q)?;
-        Some(model.frame_world(&data.kin, self.frame.0))
+        let (r, o) = model.frame_world(&data.kin, self.frame.0);
+        Some((r, o, false))
     }
 
     /// `q_start` brought into the limits, into `q`, and its kinematics into `data`; false

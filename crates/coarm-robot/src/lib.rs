@@ -45,15 +45,15 @@ mod urdf;
 mod xml_filter;
 
 pub use collision::{
-    Collider, CollisionShape, Sphere, UncheckedGeometry, parry_pose, rigid_with, shapes_intersect,
-    shapes_overlap,
+    BodySpheres, Collider, CollisionShape, Sphere, UncheckedGeometry, parry_pose, rigid_with,
+    shapes_intersect, shapes_overlap,
 };
 pub use data::Data;
 pub use drives::{DRAKE_NAMESPACE, Drive, REST_ACCELERATION, REST_RATE, sliding_direction};
 pub use error::RobotError;
 pub use geometry::rotation_log;
 pub use ik::{IkFailure, IkFailureKind, IkOptions, IkSolution};
-pub use ik_solver::IkSolver;
+pub use ik_solver::{IkReached, IkSolver};
 pub use mesh::{
     MeshError, PACKAGE_PATH_ENV, PACKAGE_SEARCH_DEPTH, PackagePath, ROS_PACKAGE_PATH_ENV, file_url,
     mesh_hull, mesh_vertices, resolve_mesh,

@@ -124,7 +124,9 @@ fn world_spheres_hold_every_shape_wherever_the_arm_is() {
     let model = Model::from_urdf_file(&puma).unwrap();
     let collider = Collider::from_urdf_file(&puma, &model, &PackagePath::default()).unwrap();
     let mut data = model.new_data();
-    let (mut spheres, mut poses) = (Vec::new(), Vec::new());
+    // Held in their bodies once, placed at every q (as `check` does along a run).
+    let in_bodies = collider.body_spheres(&data).unwrap();
+    let (mut spheres, mut poses, mut placed) = (Vec::new(), Vec::new(), Vec::new());
     for q in [
         [0.0; 6],
         [0.3, -0.4, -0.8, 0.2, -0.6, 1.1],
@@ -132,6 +134,8 @@ fn world_spheres_hold_every_shape_wherever_the_arm_is() {
     ] {
         model.forward_kinematics(&mut data, &q).unwrap();
         collider.world_spheres(&data, &mut spheres).unwrap();
+        in_bodies.place(&data, &mut placed).unwrap();
+        assert_eq!(placed, spheres);
         collider.world_poses(&data, &mut poses).unwrap();
         for (k, (s, pose)) in collider.shapes.iter().zip(&poses).enumerate() {
             let w = &spheres[k];
@@ -189,6 +193,12 @@ fn a_collider_read_for_one_locked_value_places_its_spheres_for_another() {
     let (mut spheres, mut poses) = (Vec::new(), Vec::new());
     collider.world_spheres(&data, &mut spheres).unwrap();
     collider.world_poses(&data, &mut poses).unwrap();
+    // Spheres held in the bodies of one model are for that model's kinematics only.
+    let of_read_for = collider.body_spheres(&read_for.new_data()).unwrap();
+    assert!(matches!(
+        of_read_for.place(&data, &mut Vec::new()),
+        Err(coarm_robot::RobotError::DataMismatch)
+    ));
     let mut upper_arm = 0;
     for ((s, pose), w) in collider.shapes.iter().zip(&poses).zip(&spheres) {
         let parry = s

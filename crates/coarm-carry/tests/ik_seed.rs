@@ -1,3 +1,5 @@
+//! The IK seed a run predicts from sample to sample.
+//!
 //! A run walked again from its start: the trajectory's states in order, twice, through one
 //! `Run`. The step back in time starts the IK from the last joint positions, and the seed's
 //! differences start again, so along every shipped scene the second walk repeats the
@@ -7,7 +9,7 @@
 
 mod common;
 
-use coarm_carry::Run;
+use coarm_carry::{Run, grasp_pose};
 use coarm_robot::nalgebra::DVector;
 use common::shipped;
 
@@ -79,4 +81,48 @@ fn a_run_walked_again_from_its_start_repeats_its_first_walk() {
         compared += 1;
     }
     assert!(compared >= 3, "{compared} scenes compared");
+}
+
+/// A start the IK takes with an error near its tolerance leaves that error in the seeds
+/// predicted from it; the run corrects the next seed by J⁻¹ times the error. On the paper's
+/// board at dt = 0.1 ms, where the jumps of the acceleration at 0.64 s and 2.56 s leave
+/// such an error (7.9e-11 m, the tolerance 1e-10 m), the tool then sits on its target to
+/// within a quarter of the tolerance at all but a few samples (measured here from the
+/// tool pose and the grasp, not from the IK's own errors).
+#[test]
+fn an_error_left_by_an_accepted_start_does_not_stay() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/wang1997_board.toml"
+    );
+    let scene = coarm_scene::Scene::load(path.as_ref()).unwrap();
+    let rigs = coarm_carry::rigs(&scene).unwrap();
+    let xi = scene.fixed_xi().unwrap();
+    let mut run = Run::new(&scene, &rigs, &xi, 1e-4).unwrap();
+    let (mut samples, mut off) = (0, 0);
+    while let Some(s) = run.next_sample().unwrap() {
+        for ((a, rig), arm) in s.arms.iter().zip(&rigs).zip(&scene.arms) {
+            let target = grasp_pose(&s.object.pose(), &arm.grasp) * rig.tool_offset.inverse();
+            let options = rig.ik.options();
+            let dp = (target.translation.vector - a.tool_pose.translation.vector).norm();
+            let turn = a.tool_pose.rotation.angle_to(&target.rotation);
+            let turn = if options.mask[3] { turn } else { 0.0 };
+            assert!(
+                dp <= options.position_tolerance,
+                "{} at {}",
+                rig.name,
+                s.object.t
+            );
+            off += usize::from(
+                dp > 0.25 * options.position_tolerance
+                    || turn > 0.25 * options.orientation_tolerance,
+            );
+            samples += 1;
+        }
+    }
+    assert_eq!(samples, 3 * 32001);
+    assert!(
+        off <= 12,
+        "{off} of {samples} arm samples off by over a quarter of the tolerance"
+    );
 }
