@@ -381,8 +381,9 @@ fn evaluate_arm(rig: &Rig, w: &mut Work, out: &mut ArmSample, x: Inputs) -> Resu
     w.off_target = false;
     reach_grasp(rig, w, out, &target, s.t, x.first)?;
     out.grasp_pose = out.tool_pose * rig.tool_offset;
+    // The IK left `data` at `out.q`.
     rig.model
-        .frame_jacobian(&mut w.data, out.q.as_slice(), rig.tool, &mut w.jac)
+        .placed_frame_jacobian(&w.data, rig.tool, &mut w.jac)
         .map_err(|e| evaluation(rig, e))?;
     follow_grasp(rig, w, out, s, w.off_target.then_some(&target))?;
     load_arm(rig, w, out, &x)
@@ -497,7 +498,10 @@ fn reach_grasp(
                 orientation_error: failure.orientation_error,
             });
             out.q.copy_from(&failure.q);
-            // IK leaves `data` at its best configuration.
+            // `data` at the best configuration (no work where the IK left it there).
+            rig.model
+                .forward_kinematics(&mut w.data, out.q.as_slice())
+                .map_err(|e| evaluation(rig, e))?;
             out.tool_pose = w
                 .data
                 .frame_pose(rig.tool)

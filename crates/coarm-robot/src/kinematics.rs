@@ -233,6 +233,44 @@ impl Model {
         out: &mut Matrix6xX<f64>,
     ) -> Result<(), RobotError> {
         self.check_q(data, q)?;
+        self.fk_bodies(&mut data.kin, q);
+        self.placed_frame_jacobian(data, frame, out)
+    }
+
+    /// [`Model::frame_jacobian`] at the q of the last call that took a q (as
+    /// [`Data::frame_pose`] reads it): for a pipeline whose IK has just placed the bodies,
+    /// without checking q and its kinematics again.
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use coarm_robot::{Model, RobotError};
+    /// use coarm_robot::nalgebra::Matrix6xX;
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/puma560.urdf");
+    /// let puma = Model::from_urdf_file(Path::new(path))?;
+    /// let tool = puma.frame("tool").expect("tool link");
+    /// let mut data = puma.new_data();
+    /// let q = [0.3, -0.4, -0.8, 0.2, -0.6, 1.1];
+    /// let (mut placed, mut fresh) = (Matrix6xX::zeros(6), Matrix6xX::zeros(6));
+    /// puma.forward_kinematics(&mut data, &q)?;
+    /// puma.placed_frame_jacobian(&data, tool, &mut placed)?;
+    /// puma.frame_jacobian(&mut puma.new_data(), &q, tool, &mut fresh)?;
+    /// assert_eq!(placed, fresh);
+    /// // Another model's kinematics are refused.
+    /// let other = Model::from_urdf_file(Path::new(path))?;
+    /// let refused = other.placed_frame_jacobian(&data, tool, &mut placed);
+    /// assert!(matches!(refused, Err(RobotError::DataMismatch)));
+    /// # Ok::<(), RobotError>(())
+    /// ```
+    pub fn placed_frame_jacobian(
+        &self,
+        data: &Data,
+        frame: FrameId,
+        out: &mut Matrix6xX<f64>,
+    ) -> Result<(), RobotError> {
+        if data.model_id != self.id {
+            return Err(RobotError::DataMismatch);
+        }
         let f = self.frame_index(frame)?;
         if out.ncols() != self.dof() {
             return Err(RobotError::Dimension {
@@ -241,7 +279,6 @@ impl Model {
                 found: out.ncols(),
             });
         }
-        self.fk_bodies(&mut data.kin, q);
         self.jacobian_into(&data.kin, f, out);
         Ok(())
     }
