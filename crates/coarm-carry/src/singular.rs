@@ -16,7 +16,7 @@
 //! difference of matrices.
 
 use crate::check::Peak;
-use crate::task::SquareLu;
+use crate::task::{SquareLu, cholesky_factor};
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
 
 /// Relative plateau of the running minimum: a value must be below the minimum by more
@@ -72,7 +72,9 @@ fn gram(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
 
 /// Whether G − μI is positive definite (has a Cholesky factor).
 fn above(g: &Matrix6<f64>, mu: f64) -> bool {
-    (g - Matrix6::identity() * mu).cholesky().is_some()
+    let shifted: [[f64; 6]; 6] =
+        std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)] - if i == j { mu } else { 0.0 }));
+    cholesky_factor::<6>(&shifted).is_some()
 }
 
 /// A few units of rounding of a factorisation of G: the margin of the certificates.

@@ -532,14 +532,16 @@ pub(crate) fn structural_part(jac: &Matrix6xX<f64>, w: &Vector6<f64>) -> Vector6
     w - jy
 }
 
-/// x with G x = b for the K × K top-left block of a symmetric `g`, by its Cholesky factor
-/// G = L Lᵀ (Golub & Van Loan, *Matrix Computations*, 4th ed., Algorithm 4.2.1), zero
-/// below the block; `None` when a pivot is not positive (G not positive definite to
-/// rounding), as `nalgebra::Cholesky::new`.
+/// The Cholesky factor G = L Lᵀ of the K × K top-left block of a symmetric `g` (Golub &
+/// Van Loan, *Matrix Computations*, 4th ed., Algorithm 4.2.1), with 1 / l_jj so that
+/// substitutions multiply; `None` when a pivot is not positive (G not positive definite
+/// to rounding), as `nalgebra::Cholesky::new`. Also the positive-definiteness test of
+/// [`crate::singular`].
 #[allow(clippy::needless_range_loop)]
-fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vector6<f64>> {
+pub(crate) fn cholesky_factor<const K: usize>(
+    g: &[[f64; 6]; 6],
+) -> Option<([[f64; 6]; 6], [f64; 6])> {
     let mut l = [[0.0; 6]; 6];
-    // 1 / l_jj, so that the substitutions multiply.
     let mut inv = [0.0; 6];
     for j in 0..K {
         let mut d = g[j][j];
@@ -566,6 +568,15 @@ fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vec
             }
         }
     }
+    Some((l, inv))
+}
+
+/// x with G x = b for the K × K top-left block of a symmetric `g`, by its Cholesky factor
+/// ([`cholesky_factor`]), zero below the block; `None` when G is not positive definite
+/// to rounding.
+#[allow(clippy::needless_range_loop)]
+fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vector6<f64>> {
+    let (l, inv) = cholesky_factor::<K>(g)?;
     let mut x = [0.0; 6];
     for i in 0..K {
         let mut v = b[i];
