@@ -8,31 +8,13 @@
 //! Throughput is in samples (paper scene) or arm-samples (rings) per second.
 
 mod ring;
+mod whole;
 
-use coarm_carry::check::check;
-use coarm_carry::{Rig, Run};
-use coarm_robot::PackagePath;
 use coarm_scene::Scene;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
-
-/// Every sample of the run alone.
-fn run_all(scene: &Scene, rigs: &[Rig], xi: &[f64], dt: f64) -> f64 {
-    let mut run = Run::new(scene, rigs, xi, dt).expect("a run");
-    let mut last = 0.0;
-    while let Some(s) = run.next_sample().expect("feasible") {
-        last = s.arms[0].tau[0];
-    }
-    last
-}
-
-/// The whole check.
-fn check_all(scene: &Scene, rigs: &[Rig], xi: &[f64], dt: f64) -> usize {
-    let packages = PackagePath::default();
-    let report = check(scene, rigs, xi, dt, &packages, |_, _| {}).expect("a report");
-    report.samples + report.collisions.len()
-}
+use whole::{check_all, run_all};
 
 fn compare(c: &mut Criterion, group: &str, scene: &Scene, dt: f64, per_sample: u64) {
     let rigs = coarm_carry::rigs(scene).expect("its robots");
