@@ -16,6 +16,9 @@ pub const MOTION_TOLERANCE: f64 = 1e-8;
 /// ([`Work::advance_seed`]).
 const SEED_REACH: f64 = 4.0;
 
+/// The largest correction of an IK seed (rad, m; [`Work::correct_seed`]).
+const SEED_CORRECTION: f64 = 1e-6;
+
 /// What one arm does at one sample.
 #[derive(Debug, Clone)]
 pub struct ArmSample {
@@ -460,9 +463,12 @@ impl Work {
         self.correct_seed();
     }
 
-    /// Adds the correction of a start the IK took near its tolerances to the seed.
+    /// Adds the correction of a start the IK took near its tolerances to the seed, unless
+    /// it exceeds [`SEED_CORRECTION`]: an error within the IK's tolerances needs no more
+    /// where J is well conditioned, and near a singularity J⁻¹ would move the seed
+    /// anywhere.
     fn correct_seed(&mut self) {
-        if self.off_target {
+        if self.off_target && self.correction.amax() <= SEED_CORRECTION {
             self.q_guess += &self.correction;
         }
     }
@@ -537,7 +543,7 @@ fn follow_grasp(
     if let Some(target) = target {
         let dp = target.translation.vector - out.tool_pose.translation.vector;
         let turn = (target.rotation * out.tool_pose.rotation.inverse()).scaled_axis();
-        // Exact to rounding on the task's rows: what remains is the error's own size squared.
+        // First order: the step leaves an error of the error's size squared.
         task.solve(&stack(&dp, &turn), &mut w.correction);
     }
     let residual = task.solve(&twist, &mut out.qd);
