@@ -16,7 +16,7 @@
 //! difference of matrices.
 
 use crate::check::Peak;
-use crate::task::{SquareLu, cholesky_factor};
+use crate::task::{SquareLu, cholesky_factor, cholesky_substitute};
 use nalgebra::{Matrix6, Matrix6xX, Vector6};
 
 /// Relative plateau of the running minimum: a value must be below the minimum by more
@@ -70,11 +70,14 @@ fn gram(jac: &Matrix6xX<f64>, mask: &[bool; 6]) -> (Matrix6<f64>, usize) {
     (g, size)
 }
 
+/// G − μI as rows.
+fn shifted(g: &Matrix6<f64>, mu: f64) -> [[f64; 6]; 6] {
+    std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)] - if i == j { mu } else { 0.0 }))
+}
+
 /// Whether G − μI is positive definite (has a Cholesky factor).
 fn above(g: &Matrix6<f64>, mu: f64) -> bool {
-    let shifted: [[f64; 6]; 6] =
-        std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)] - if i == j { mu } else { 0.0 }));
-    cholesky_factor::<6>(&shifted).is_some()
+    cholesky_factor::<6>(&shifted(g, mu)).is_some()
 }
 
 /// A few units of rounding of a factorisation of G: the margin of the certificates.
@@ -102,6 +105,34 @@ fn rayleigh_smallest(g: &Matrix6<f64>, v: &mut Vector6<f64>) -> Option<f64> {
     *v /= norm;
     let eta = rounding(g);
     let mut rho = v.dot(&(g * *v));
+    // Inverse iteration at μ = ρ − ‖Gv − ρv‖ − η: where G − μI has a Cholesky factor,
+    // μ < λ₁, so the iteration converges to λ₁'s vector, by the ratio (λ₁ − μ)/(λ₂ − μ)
+    // per step with the one factor (a warm start makes it small). Else, or if it stalls,
+    // Rayleigh quotient iteration below.
+    let residual = (g * *v - *v * rho).norm();
+    if residual <= eta {
+        return above(g, rho - residual - eta).then_some(rho);
+    }
+    if let Some((l, inv)) = cholesky_factor::<6>(&shifted(g, rho - residual - eta)) {
+        let mut w = *v;
+        for _ in 0..MAX_ITERATIONS {
+            let y = cholesky_substitute::<6>(&l, &inv, &w.into());
+            let ny = y.norm();
+            if !(ny > 0.0 && ny.is_finite()) {
+                break;
+            }
+            w = y / ny;
+            let rho_w = w.dot(&(g * w));
+            let residual = (g * w - w * rho_w).norm();
+            if residual <= eta {
+                if above(g, rho_w - residual - eta) {
+                    *v = w;
+                    return Some(rho_w);
+                }
+                break;
+            }
+        }
+    }
     for _ in 0..MAX_ITERATIONS {
         let residual = (g * *v - *v * rho).norm();
         if residual <= eta {

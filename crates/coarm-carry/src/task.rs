@@ -574,9 +574,18 @@ pub(crate) fn cholesky_factor<const K: usize>(
 /// x with G x = b for the K × K top-left block of a symmetric `g`, by its Cholesky factor
 /// ([`cholesky_factor`]), zero below the block; `None` when G is not positive definite
 /// to rounding.
-#[allow(clippy::needless_range_loop)]
 fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vector6<f64>> {
     let (l, inv) = cholesky_factor::<K>(g)?;
+    Some(cholesky_substitute::<K>(&l, &inv, b))
+}
+
+/// x with L Lᵀ x = b on the K × K block, from [`cholesky_factor`]'s factor; zero below it.
+#[allow(clippy::needless_range_loop)]
+pub(crate) fn cholesky_substitute<const K: usize>(
+    l: &[[f64; 6]; 6],
+    inv: &[f64; 6],
+    b: &[f64; 6],
+) -> Vector6<f64> {
     let mut x = [0.0; 6];
     for i in 0..K {
         let mut v = b[i];
@@ -596,7 +605,7 @@ fn cholesky_solve<const K: usize>(g: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<Vec
         }
         x[i] = v * inv[i];
     }
-    Some(Vector6::from(x))
+    Vector6::from(x)
 }
 
 /// Smallest singular value of the masked task Jacobian, one sample at a time.
