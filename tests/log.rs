@@ -1060,8 +1060,18 @@ fn live_streams_over_grpc_to_the_given_viewer_and_again_on_each_save() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "wang1997_board", &[]);
     let good = std::fs::read_to_string(&path).unwrap();
-    let mut w =
-        common::Watching::start(&["log", path.to_str().unwrap(), "--live", &url, "--dt", "0.1"]);
+    // 1601 samples: far more than HTTP/2's first 64 KiB window, which a client may send
+    // before the server answers; this one never answers, so the stream cannot be
+    // delivered whatever the timing (at dt = 0.1 the whole carry could be written into
+    // the socket before the connection closed, and the flush then succeeded).
+    let mut w = common::Watching::start(&[
+        "log",
+        path.to_str().unwrap(),
+        "--live",
+        &url,
+        "--dt",
+        "0.002",
+    ]);
     assert_eq!(first_bytes_of_a_connection(&listener), HTTP2_PREFACE);
     drop(listener);
     // No viewer took the stream: an error naming Rerun, and the watch goes on.
