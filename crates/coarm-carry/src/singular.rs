@@ -307,12 +307,16 @@ mod tests {
             let j = with_singular_values(sigma, 0.1 * k as f64);
             let expected = svd_min(&j, mask);
             let (g, _) = gram(&j, mask);
-            // Starts: the worst (the largest eigenvalue's vector), a basis vector, zero.
+            // Starts: the worst (the largest eigenvalue's vector), a basis vector, zero, and
+            // a warm one (the smallest's vector moved by 1e-3, as from the sample before:
+            // inverse iteration at a certified shift takes it).
             let top = g.symmetric_eigen();
+            let smallest = top.eigenvectors.column(top.eigenvalues.imin()).into_owned();
             let starts = [
                 top.eigenvectors.column(top.eigenvalues.imax()).into_owned(),
                 Vector6::x(),
                 Vector6::zeros(),
+                smallest + Vector6::new(1.0, -0.5, 0.3, 0.2, -0.7, 0.4) * 1e-3,
             ];
             for start in starts {
                 let mut warm = start;
