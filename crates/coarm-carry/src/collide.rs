@@ -32,8 +32,8 @@ pub struct Contact {
 
 struct ArmShapes {
     collider: Collider,
-    /// Its bounding spheres in the bodies of this arm's model (found at the first sample).
-    in_bodies: Option<BodySpheres>,
+    /// Its bounding spheres in the bodies of this arm's model.
+    in_bodies: BodySpheres,
     /// Per shape: moves with the tool (may touch the object).
     holds: Vec<bool>,
     /// Per shape: carried by a joint of the arm (not fixed to its base).
@@ -309,8 +309,10 @@ impl Collisions {
                     .iter()
                     .map(|u| format!("{} {u}", rig.name)),
             );
+            let in_bodies =
+                (collider.body_spheres(&rig.model.new_data())).map_err(|e| evaluation(rig, e))?;
             arms.push(ArmShapes {
-                in_bodies: None,
+                in_bodies,
                 spheres: Vec::with_capacity(collider.shapes.len()),
                 collider,
                 holds,
@@ -358,16 +360,7 @@ impl Collisions {
     ) -> Result<(), CarryError> {
         let t = sample.object.t;
         for (i, (a, rig)) in self.arms.iter_mut().zip(rigs).enumerate() {
-            let data = kinematics(i);
-            if a.in_bodies.is_none() {
-                a.in_bodies = Some(
-                    a.collider
-                        .body_spheres(data)
-                        .map_err(|e| evaluation(rig, e))?,
-                );
-            }
-            let in_bodies = a.in_bodies.as_ref().expect("set just above");
-            (in_bodies.place(data, &mut a.spheres)).map_err(|e| evaluation(rig, e))?;
+            (a.in_bodies.place(kinematics(i), &mut a.spheres)).map_err(|e| evaluation(rig, e))?;
             a.whole_fresh = false;
             a.advance();
         }

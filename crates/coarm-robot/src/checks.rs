@@ -18,11 +18,17 @@ pub(crate) fn check_len(what: &'static str, v: &[f64], expected: usize) -> Resul
 }
 
 impl Model {
-    /// Checks that `data` was made by this model and `q` has `dof` entries.
-    pub(crate) fn check_q(&self, data: &Data, q: &[f64]) -> Result<(), RobotError> {
+    /// Checks that `data` was made by this model.
+    pub(crate) fn check_data(&self, data: &Data) -> Result<(), RobotError> {
         if data.model_id != self.id {
             return Err(RobotError::DataMismatch);
         }
+        Ok(())
+    }
+
+    /// Checks that `data` was made by this model and `q` has `dof` entries.
+    pub(crate) fn check_q(&self, data: &Data, q: &[f64]) -> Result<(), RobotError> {
+        self.check_data(data)?;
         check_len("q", q, self.dof())
     }
 

@@ -141,7 +141,8 @@ impl Collider {
     }
 
     /// World bounding spheres of every shape, from the forward kinematics held in `data`
-    /// (one rotation and translation each: no pose is built).
+    /// (no pose is built). It finds the spheres in their bodies first, and allocates for
+    /// them: along a run of one model, keep [`Collider::body_spheres`] and place those.
     pub fn world_spheres(&self, data: &Data, out: &mut Vec<Sphere>) -> Result<(), RobotError> {
         self.body_spheres(data)?.place(data, out)
     }

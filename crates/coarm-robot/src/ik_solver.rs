@@ -207,12 +207,13 @@ impl IkSolver {
         })
     }
 
-    /// The frame's world placement at `q` if `q` holds a solution found without the
-    /// numerical search (`data` then holds its kinematics), and whether it is the start
-    /// taken within the tolerances but not clearly: the start itself, brought into the limits, if it already puts the
+    /// A solution into `q` without the numerical search, if there is one (`data` then holds
+    /// its kinematics): the start itself, brought into the limits, if it already puts the
     /// frame on `target` within the tolerances (the numerical solver's answer after no
     /// iteration, bitwise; along a trajectory a well-predicted start often does), else the
-    /// closed form's. A clear acceptance of the start needs no rotation log or root.
+    /// closed form's. Returns the frame's world placement there and whether the solution is
+    /// the start taken within the tolerances but not clearly within half of them. A clear
+    /// acceptance needs no rotation log or root.
     // Inlined: a call here cost the per-sample IK about 70 instructions (callgrind).
     #[inline(always)]
     fn without_search(

@@ -268,9 +268,7 @@ impl Model {
         frame: FrameId,
         out: &mut Matrix6xX<f64>,
     ) -> Result<(), RobotError> {
-        if data.model_id != self.id {
-            return Err(RobotError::DataMismatch);
-        }
+        self.check_data(data)?;
         let f = self.frame_index(frame)?;
         if out.ncols() != self.dof() {
             return Err(RobotError::Dimension {
